@@ -1,0 +1,23 @@
+add_library(acslam
+  src/range_bearing.cpp
+  src/LandmarkEKF.cpp
+  src/MotionModel.cpp
+  src/Resampling.cpp
+  src/FastSlamPdf.cpp
+  src/FastSlamPdf_TOptions.cpp
+  src/RawlogReader.cpp
+  src/GroundTruth.cpp
+  src/MrptBaselines.cpp
+  src/SlamRun.cpp
+  src/SlamApp.cpp
+)
+add_library(acslam::acslam ALIAS acslam)
+target_compile_features(acslam PUBLIC cxx_std_17)
+target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
+target_include_directories(acslam PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(acslam PUBLIC mrpt::slam mrpt::tclap Eigen3::Eigen)
+install(TARGETS acslam EXPORT acslamTargets)
+install(DIRECTORY include/acslam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT acslamTargets NAMESPACE acslam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)

@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file FastSlamPdf.h
+ * @brief The particle PDF over (robot pose, landmark map) for 2D range-bearing SLAM that runs
+ * FastSLAM 1.0, FastSLAM 2.0, CESLAM and ACSLAM, driven by
+ * mrpt::bayes::CParticleFilter::executeOn().
+ */
+#pragma once
+
+#include <acslam/LandmarkEKF.h>
+#include <acslam/MotionModel.h>
+#include <mrpt/bayes/CParticleFilterCapable.h>
+#include <mrpt/bayes/CParticleFilterData.h>
+#include <mrpt/obs/obs_frwds.h>
+#include <mrpt/random/RandomGenerators.h>
+#include <mrpt/typemeta/TEnumType.h>
+
+#include <unordered_map>
+#include <vector>
+
+namespace acslam
+{
+/** The four algorithms of the family. */
+enum class Algorithm
+{
+    FastSLAM1,  //!< odometry proposal, ML association, landmark EKF, likelihood weight
+    FastSLAM2,  //!< proposal from odometry and the measurements (Montemerlo 2003)
+    CESLAM,     //!< odometry proposal, then pose correction by the ML landmark (eq. 5)
+    ACSLAM      //!< CESLAM + ESS-driven particle count + tournament selection
+};
+
+/** Units of the association threshold. */
+enum class ThresholdType
+{
+    Mahalanobis,   //!< accept a landmark whose Mahalanobis distance is <= threshold [sigma]
+    LogLikelihood  //!< accept a landmark whose log-likelihood (eq. 3) is >= threshold [nats]
+};
+
+/** What CESLAM / ACSLAM do with the pose corrected by eq. 5. */
+enum class CorrectedPose
+{
+    Mean,   //!< the particle takes the corrected mean
+    Sample  //!< the particle draws its pose from the corrected Gaussian
+};
+
+/** One particle's state: robot pose and its own landmark map. */
+struct FastSlamParticle
+{
+    TPose2D pose{0, 0, 0};
+    LandmarkMap landmarks;
+};
+
+/** Particle PDF over (robot pose, landmark map) for range-bearing FastSLAM.
+ *
+ * Run it with mrpt::bayes::CParticleFilter::executeOn(), one call per (action, sensory frame).
+ * The filter's options must have `adaptiveSampleSize = true`: this PDF resamples itself (MRPT
+ * 2.5.8's own resampling leaves stale weights and cannot change the particle count).
+ *
+ * Resampling is deferred to the start of the next step, so that after executeOn() the weights
+ * still describe the last observation (the best particle is meaningful): ACSLAM resamples every
+ * step by tournament selection to the count its ESS rule chose; the others resample with
+ * TParticleFilterOptions::resamplingMethod when ESS < BETA * M. After any resampling every
+ * particle has log_w = 0.
+ */
+class FastSlamPdf
+    : public mrpt::bayes::CParticleFilterData<FastSlamParticle,
+                                              mrpt::bayes::particle_storage_mode::VALUE>,
+      public mrpt::bayes::CParticleFilterDataImpl<
+          FastSlamPdf,
+          mrpt::bayes::CParticleFilterData<
+              FastSlamParticle, mrpt::bayes::particle_storage_mode::VALUE>::CParticleList>
+{
+public:
+    /** Options, INI section [FastSLAM] by convention. */
+    struct TOptions : public mrpt::config::CLoadableOptions
+    {
+        void loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
+                                const std::string& s) override;
+        void saveToConfigFile(mrpt::config::CConfigFileBase& c,
+                              const std::string& s) const override;
+
+        Algorithm algorithm = Algorithm::ACSLAM;
+
+        // Data association
+        bool use_landmark_ids = false;  //!< true: associate by the observation's landmarkID
+        ThresholdType association_threshold_type = ThresholdType::Mahalanobis;
+        /** Mahalanobis: largest accepted distance [sigma]; LogLikelihood: smallest accepted
+         * log-likelihood [nats]. Also sets a new landmark's weight factor p0. */
+        double association_threshold = 3.7;  // chi-square, 2 dof, 99.9 %
+        /** CESLAM/ACSLAM: a landmark is out of view (likelihood 0, skipped) when its predicted
+         * range or bearing is outside the sensor's limits by more than this many standard
+         * deviations of the innovation [sigma]. */
+        double visibility_margin_sigma = 3.0;
+
+        // CESLAM / ACSLAM
+        CorrectedPose corrected_pose = CorrectedPose::Mean;
+        /** CESLAM/ACSLAM: add the pose term H_x Sigma_x H_x^T to the innovation covariance of
+         * eq. 4 for association and weight (the pose Gaussian that eq. 5 corrects). false: eq. 4
+         * as printed, landmark and sensor noise only. */
+        bool pose_uncertainty_in_association = true;
+
+        // ACSLAM
+        unsigned min_particles = 10;   //!< lower bound of the particle count
+        unsigned max_particles = 20;   //!< upper bound of the particle count
+        unsigned tournament_size = 2;  //!< k: particles drawn per tournament
+
+        // Sensor model overrides (0 or negative: take the value of each observation)
+        double std_range = 0;       //!< range noise, 1-sigma [m]
+        double std_bearing = 0;     //!< bearing noise, 1-sigma [rad]; INI key in degrees
+        double min_range = -1;      //!< [m]
+        double max_range = 0;       //!< [m]
+        double field_of_view = 0;   //!< total angle [rad]; INI key in degrees
+        bool sensor_pose_from_rawlog = true;    //!< false: use sensor_x/y/yaw below
+        TPose2D sensor_pose{0, 0, 0};           //!< [m, m, rad]; INI yaw in degrees
+
+        MotionModelOptions motion;
+    };
+    TOptions options;
+
+    explicit FastSlamPdf(size_t numParticles = 20);
+
+    /** All particles back at the origin with empty maps and equal weights. */
+    void reset(size_t numParticles);
+
+    /** Seeds the PDF's own random stream (motion sampling and resampling). */
+    void setSeed(uint32_t seed) { m_rng = mrpt::random::CRandomGenerator(seed); }
+
+    /** Resamples now, as the next step would (see the class description). */
+    void resample(const mrpt::bayes::CParticleFilter::TParticleFilterOptions& pfOpts);
+
+    /** Heaviest particle. */
+    const FastSlamParticle& bestParticle() const;
+    /** Weighted mean pose (circular mean for the heading). */
+    TPose2D weightedMeanPose() const;
+    /** Log-weights of all particles. */
+    std::vector<double> logWeights() const;
+
+    /** Number of steps processed. */
+    size_t stepCount() const { return m_steps; }
+
+    // The step, for both proposals MRPT may call (the `algorithm` option decides):
+    void prediction_and_update_pfStandardProposal(
+        const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+        const mrpt::bayes::CParticleFilter::TParticleFilterOptions& pfOpts) override;
+    void prediction_and_update_pfOptimalProposal(
+        const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+        const mrpt::bayes::CParticleFilter::TParticleFilterOptions& pfOpts) override;
+
+    /** One measurement, with the sensor model that produced it. */
+    struct Measurement
+    {
+        Vector2 z;          //!< (range [m], bearing [rad])
+        Matrix2 R;          //!< noise covariance
+        int32_t id;         //!< landmarkID from the observation (-1 unknown)
+        TPose2D sensor;     //!< sensor pose on the robot
+        double minRange, maxRange, halfFov;  //!< [m, m, rad]; maxRange <= 0: unlimited
+    };
+    /** The measurements of a sensory frame under the current options (overrides applied). */
+    std::vector<Measurement> measurementsOf(const mrpt::obs::CSensoryFrame& sf) const;
+
+private:
+    struct Association;
+    Association associate(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
+                          const Measurement& m, bool checkVisibility) const;
+    bool accepted(double logLik, double mahalanobis2) const;
+    double newLandmarkLogWeight(const Measurement& m) const;
+    void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
+                        const std::vector<Measurement>& measurements);
+    void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m);
+
+    mrpt::random::CRandomGenerator m_rng{1};
+    size_t m_steps = 0;
+    /** With known associations every particle creates landmarks in the same order, so one
+     * ID -> index table serves them all. */
+    std::unordered_map<int32_t, size_t> m_idToIndex;
+};
+
+}  // namespace acslam
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Algorithm)
+MRPT_FILL_ENUM_CUSTOM_NAME(Algorithm::FastSLAM1, "FastSLAM1");
+MRPT_FILL_ENUM_CUSTOM_NAME(Algorithm::FastSLAM2, "FastSLAM2");
+MRPT_FILL_ENUM_CUSTOM_NAME(Algorithm::CESLAM, "CESLAM");
+MRPT_FILL_ENUM_CUSTOM_NAME(Algorithm::ACSLAM, "ACSLAM");
+MRPT_ENUM_TYPE_END()
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::ThresholdType)
+MRPT_FILL_ENUM_CUSTOM_NAME(ThresholdType::Mahalanobis, "Mahalanobis");
+MRPT_FILL_ENUM_CUSTOM_NAME(ThresholdType::LogLikelihood, "LogLikelihood");
+MRPT_ENUM_TYPE_END()
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::CorrectedPose)
+MRPT_FILL_ENUM_CUSTOM_NAME(CorrectedPose::Mean, "Mean");
+MRPT_FILL_ENUM_CUSTOM_NAME(CorrectedPose::Sample, "Sample");
+MRPT_ENUM_TYPE_END()

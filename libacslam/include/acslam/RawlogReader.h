@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file RawlogReader.h
+ * @brief Reads an MRPT rawlog (sensory-frame first, action first, or observation-only) into
+ * filter steps that line up one to one with ground-truth rows.
+ */
+#pragma once
+
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/system/datetime.h>
+
+#include <string>
+#include <vector>
+
+namespace acslam
+{
+/** One filter step: the odometry since the previous step and the observations at this one. */
+struct Step
+{
+    mrpt::obs::CActionCollection::Ptr action;  //!< null: no odometry (first step)
+    mrpt::obs::CSensoryFrame::Ptr frame;       //!< never null
+    mrpt::Clock::time_point timestamp;         //!< of the bearing-range observation
+    size_t entry = 0;                          //!< rawlog entry (0-based) that made this step
+};
+
+/** How a rawlog orders its entries. */
+enum class RawlogLayout
+{
+    SensoryFrameFirst,  //!< SF0, ACT0, SF1, ...: step 0 has no odometry (MRPT's simul-landmarks)
+    ActionFirst,        //!< ACT0, SF0, ACT1, SF1, ...
+    ObservationOnly     //!< CObservationOdometry + CObservationBearingRange, no frames
+};
+
+/** A rawlog read into steps. */
+struct Rawlog
+{
+    std::string path;
+    RawlogLayout layout = RawlogLayout::SensoryFrameFirst;
+    std::vector<Step> steps;
+    size_t entries = 0;       //!< top-level objects in the file
+    size_t measurements = 0;  //!< bearing-range measurements in all steps
+};
+
+/** Reads `path` (plain or gzip). Every sensory frame (or, in an observation-only rawlog, every
+ * CObservationBearingRange) is one step, with the odometry received since the previous step;
+ * trailing odometry after the last frame is dropped. In an observation-only rawlog the
+ * odometry increment becomes a CActionRobotMovement2D with MRPT's default Gaussian model.
+ *
+ * Throws std::runtime_error naming the file and entry on: a missing, truncated or non-rawlog
+ * file; an entry of a class that is neither a frame, an action nor an observation; two actions
+ * without a frame between them; a non-finite odometry increment; a NaN, infinite or negative
+ * range or a non-finite bearing; no odometry or no bearing-range observation at all. */
+Rawlog readRawlog(const std::string& path);
+
+/** Name of a layout, for logs and metrics. */
+std::string toString(RawlogLayout layout);
+
+}  // namespace acslam

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file SlamRun.h
+ * @brief One SLAM run as a library call: INI in, per-step records and metrics out, and the
+ * writer of the run's output directory. acslam-cli and the tests both drive it.
+ */
+#pragma once
+
+#include <acslam/FastSlamPdf.h>
+#include <acslam/RawlogReader.h>
+#include <mrpt/bayes/CParticleFilter.h>
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace acslam
+{
+/** Which pose a step reports. */
+enum class PoseEstimate
+{
+    BestParticle,  //!< the heaviest particle's pose (as in the paper)
+    WeightedMean   //!< the weighted mean of all particles
+};
+
+/** Options of a run, INI section [SLAM_App]. Relative paths are resolved against the INI
+ * file's directory (`baseDir`). */
+struct SlamRunOptions : public mrpt::config::CLoadableOptions
+{
+    void loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s) override;
+    void saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const override;
+
+    std::string rawlog;        //!< input rawlog
+    std::string ground_truth;  //!< robot path, one row per step (optional)
+    uint32_t random_seed = 1;  //!< seed of the filter's random stream
+    PoseEstimate estimate = PoseEstimate::BestParticle;
+};
+
+/** Everything one run was configured with. */
+struct SlamConfig
+{
+    SlamRunOptions run;
+    mrpt::bayes::CParticleFilter::TParticleFilterOptions pf;
+    FastSlamPdf::TOptions slam;
+
+    /** Loads [SLAM_App], [PF_options] and [FastSLAM] from `ini`, resolving relative paths
+     * against `baseDir`. A key in one of these sections that none of them knows is an error. */
+    static SlamConfig fromIni(const mrpt::config::CConfigFileBase& ini,
+                              const std::string& baseDir = ".");
+    /** Writes all three sections, every key commented with its meaning and units. */
+    void saveToIni(mrpt::config::CConfigFileBase& ini) const;
+};
+
+/** What one step of a run reports. */
+struct StepRecord
+{
+    double time = 0;         //!< timestamp [s], or the step index when the rawlog has none
+    TPose2D pose;            //!< estimate (see PoseEstimate)
+    size_t particles = 0;    //!< particle count during the step
+    double ess = 0;          //!< effective sample size after weighting (eq. 9)
+    size_t landmarks = 0;    //!< landmarks in the best particle
+    double cpu_s = 0;        //!< filter CPU time of the step [s]
+    std::optional<double> position_error_m;  //!< vs ground truth
+    std::optional<double> yaw_error_rad;
+};
+
+/** Result of a run. */
+struct SlamResult
+{
+    SlamConfig config;
+    std::string layout;
+    std::vector<StepRecord> steps;
+    std::vector<Landmark> landmarks;  //!< best particle's map after the last step
+    std::vector<TPose2D> groundTruth;  //!< relative to its first pose; empty if none given
+    std::vector<TPose2D> odometryPath;  //!< dead reckoning from the odometry means
+
+    // Metrics (NaN where ground truth is missing)
+    double position_rmse_m = 0, mean_position_error_m = 0, max_position_error_m = 0;
+    double final_position_error_m = 0, yaw_rmse_deg = 0, odometry_position_rmse_m = 0;
+    double mean_particles = 0, filter_cpu_s = 0;
+    size_t min_particles = 0, max_particles = 0;
+};
+
+/** Runs the configured algorithm over the configured rawlog. Throws std::runtime_error or
+ * std::invalid_argument with a message naming the file, entry or key on bad input. */
+SlamResult runSlam(const SlamConfig& config);
+
+/** Runs over an already loaded rawlog (ground truth as given, already relative). */
+SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
+                   const std::vector<TPose2D>& groundTruth);
+
+/** Writes trajectory.tum, landmarks.txt, steps.csv, metrics.json and config.ini into `dir`
+ * (created if missing). */
+void writeRunOutputs(const SlamResult& result, const std::string& dir);
+
+/** The metrics as a one-level JSON object. */
+std::string metricsJson(const SlamResult& result);
+
+/** Dead-reckoning path of a rawlog: the odometry means composed from (0, 0, 0). */
+std::vector<TPose2D> odometryPath(const Rawlog& rawlog);
+
+}  // namespace acslam
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PoseEstimate)
+MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::BestParticle, "BestParticle");
+MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::WeightedMean, "WeightedMean");
+MRPT_ENUM_TYPE_END()

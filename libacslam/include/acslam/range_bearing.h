@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file range_bearing.h
+ * @brief The one range-bearing measurement model of acslam: z = g(x, m), its inverse and
+ * Jacobians, used by the filter, the simulator and the baselines alike.
+ *
+ * Conventions: robot pose x = (x, y, phi) [m, m, rad] in the world frame; the sensor sits at
+ * `sensor` = (sx, sy, syaw) in the robot frame; a landmark m = (mx, my) [m]; a measurement
+ * z = (range [m], bearing [rad]) in the sensor frame, bearing in (-pi, pi], 0 straight ahead,
+ * positive to the left, as in mrpt::obs::CObservationBearingRange.
+ */
+#pragma once
+
+#include <mrpt/math/TPose2D.h>
+
+#include <Eigen/Core>
+
+namespace acslam
+{
+using Vector2 = Eigen::Vector2d;
+using Vector3 = Eigen::Vector3d;
+using Matrix2 = Eigen::Matrix2d;
+using Matrix3 = Eigen::Matrix3d;
+using Matrix23 = Eigen::Matrix<double, 2, 3>;
+using Matrix32 = Eigen::Matrix<double, 3, 2>;
+using mrpt::math::TPose2D;
+
+/** Angle wrapped to (-pi, pi]. */
+double wrapAngle(double a);
+
+/** Pose composition a (+) b (b expressed in a's frame), angle wrapped. */
+TPose2D compose(const TPose2D& a, const TPose2D& b);
+
+/** Jacobian of compose(a, b) with respect to b (a rotation by a.phi). */
+Matrix3 composeJacobianIncrement(const TPose2D& a);
+
+/** A predicted measurement and the Jacobians of g at the linearization point. */
+struct RangeBearingPrediction
+{
+    Vector2 z;     //!< (range [m], bearing [rad])
+    Matrix23 H_x;  //!< dg/dx, with respect to the robot pose (x, y, phi)
+    Matrix2 H_m;   //!< dg/dm, with respect to the landmark (mx, my)
+};
+
+/** g(x, m): the measurement of landmark m from robot pose x through a sensor mounted at
+ * `sensor` on the robot, with both Jacobians. Undefined (division by zero) when the landmark
+ * coincides with the sensor; callers never initialize landmarks at range 0. */
+RangeBearingPrediction predictMeasurement(const TPose2D& x, const TPose2D& sensor,
+                                          const Vector2& m);
+
+/** g^-1(x, z): the landmark position seen at measurement z, with Jacobians. */
+struct InverseRangeBearing
+{
+    Vector2 m;     //!< landmark position [m]
+    Matrix2 G_z;   //!< dm/dz
+    Matrix23 G_x;  //!< dm/dx
+};
+InverseRangeBearing inverseMeasurement(const TPose2D& x, const TPose2D& sensor, const Vector2& z);
+
+/** Innovation z - z_hat with the bearing wrapped to (-pi, pi]. */
+inline Vector2 innovation(const Vector2& z, const Vector2& zHat)
+{
+    return {z[0] - zHat[0], wrapAngle(z[1] - zHat[1])};
+}
+
+/** log N(nu; 0, S) for a 2-vector, and its squared Mahalanobis distance. */
+struct GaussianLogLik
+{
+    double logLik;        //!< [nats] for (m, rad) measurements
+    double mahalanobis2;  //!< nu^T S^-1 nu
+};
+GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S);
+
+}  // namespace acslam

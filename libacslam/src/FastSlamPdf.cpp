@@ -1,0 +1,323 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file FastSlamPdf.cpp
+ * @brief The step shared by FastSLAM 1.0, FastSLAM 2.0, CESLAM and ACSLAM.
+ */
+#include <acslam/FastSlamPdf.h>
+#include <acslam/Resampling.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/obs/CSensoryFrame.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace acslam
+{
+using mrpt::bayes::CParticleFilter;
+
+struct FastSlamPdf::Association
+{
+    int index = -1;  //!< landmark index in the particle's map; -1: none accepted
+    RangeBearingPrediction pred;
+    Matrix2 Q;  //!< H_m P H_m^T + R (no pose term)
+    double logLik = -std::numeric_limits<double>::infinity();
+};
+
+FastSlamPdf::FastSlamPdf(size_t numParticles) { reset(numParticles); }
+
+void FastSlamPdf::reset(size_t numParticles)
+{
+    m_particles.assign(numParticles, CParticleData{});
+    m_idToIndex.clear();
+    m_steps = 0;
+}
+
+std::vector<double> FastSlamPdf::logWeights() const
+{
+    std::vector<double> w;
+    w.reserve(m_particles.size());
+    for (const auto& p : m_particles) w.push_back(p.log_w);
+    return w;
+}
+
+const FastSlamParticle& FastSlamPdf::bestParticle() const { return getMostLikelyParticle()->d; }
+
+TPose2D FastSlamPdf::weightedMeanPose() const
+{
+    double maxLogW = -std::numeric_limits<double>::infinity();
+    for (const auto& p : m_particles) maxLogW = std::max(maxLogW, p.log_w);
+    double sw = 0, x = 0, y = 0, c = 0, s = 0;
+    for (const auto& p : m_particles)
+    {
+        const double w = std::exp(p.log_w - maxLogW);
+        sw += w, x += w * p.d.pose.x, y += w * p.d.pose.y;
+        c += w * std::cos(p.d.pose.phi), s += w * std::sin(p.d.pose.phi);
+    }
+    return {x / sw, y / sw, std::atan2(s, c)};
+}
+
+std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
+    const mrpt::obs::CSensoryFrame& sf) const
+{
+    std::vector<Measurement> out;
+    for (const auto& o : sf)
+    {
+        const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get());
+        if (!obs) continue;
+        const auto& sp = obs->sensorLocationOnRobot;
+        const TPose2D sensor =
+            options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()} : options.sensor_pose;
+        const double minRange = options.min_range >= 0 ? options.min_range : obs->minSensorDistance;
+        const double maxRange = options.max_range > 0 ? options.max_range : obs->maxSensorDistance;
+        const double fov = options.field_of_view > 0 ? options.field_of_view : obs->fieldOfView_yaw;
+        for (const auto& d : obs->sensedData)
+        {
+            Measurement m;
+            m.z = {d.range, wrapAngle(d.yaw)};
+            double varRange = mrpt::square(obs->sensor_std_range);
+            double varBearing = mrpt::square(obs->sensor_std_yaw);
+            double covRB = 0;
+            if (obs->validCovariances)
+            {
+                varRange = d.covariance(0, 0), varBearing = d.covariance(1, 1);
+                covRB = d.covariance(0, 1);
+            }
+            if (options.std_range > 0) varRange = mrpt::square(options.std_range), covRB = 0;
+            if (options.std_bearing > 0) varBearing = mrpt::square(options.std_bearing), covRB = 0;
+            if (!(varRange > 0) || !(varBearing > 0))
+                throw std::invalid_argument(
+                    "bearing-range observation without range or bearing noise "
+                    "(sensor_std_range / sensor_std_yaw are 0): set std_range and "
+                    "std_bearing_deg in [FastSLAM]");
+            m.R << varRange, covRB, covRB, varBearing;
+            m.id = d.landmarkID;
+            m.sensor = sensor;
+            m.minRange = minRange, m.maxRange = maxRange, m.halfFov = 0.5 * fov;
+            if (options.use_landmark_ids && m.id < 0)
+                throw std::invalid_argument(
+                    "use_landmark_ids = true but a measurement has landmarkID = -1");
+            out.push_back(m);
+        }
+    }
+    return out;
+}
+
+bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
+{
+    if (options.association_threshold_type == ThresholdType::Mahalanobis)
+        return mahalanobis2 <= options.association_threshold * options.association_threshold;
+    return logLik >= options.association_threshold;
+}
+
+double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
+{
+    if (options.association_threshold_type == ThresholdType::LogLikelihood)
+        return options.association_threshold;
+    // The likelihood of a measurement at the gate under the sensor noise alone:
+    return gaussianLogLik2({options.association_threshold, 0.0},
+                           Matrix2::Identity())
+               .logLik -
+           0.5 * std::log(m.R.determinant());
+}
+
+FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const TPose2D& x,
+                                                const Matrix3* poseCov, const Measurement& m,
+                                                bool checkVisibility) const
+{
+    Association best;
+    const auto evaluate = [&](size_t i, bool gate) {
+        const Landmark& lm = p.landmarks[i];
+        const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
+        const Matrix2 Q = innovationCovariance(lm, pred, m.R);
+        Matrix2 S = Q;
+        if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
+        if (checkVisibility)
+        {
+            const double k = options.visibility_margin_sigma;
+            const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
+            if (pred.z[0] + dr < m.minRange) return;
+            if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return;
+            if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return;
+        }
+        const GaussianLogLik ll = gaussianLogLik2(innovation(m.z, pred.z), S);
+        if (gate && !accepted(ll.logLik, ll.mahalanobis2)) return;
+        if (ll.logLik > best.logLik) best = {static_cast<int>(i), pred, Q, ll.logLik};
+    };
+    if (options.use_landmark_ids)
+    {
+        const auto it = m_idToIndex.find(m.id);
+        if (it != m_idToIndex.end() && it->second < p.landmarks.size())
+            evaluate(it->second, false);
+        return best;
+    }
+    for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
+    return best;
+}
+
+void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m)
+{
+    if (options.use_landmark_ids)
+    {
+        const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
+        if (it->second < p.landmarks.size())
+        {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
+            Landmark& lm = p.landmarks[it->second];
+            updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R);
+            return;
+        }
+        if (it->second != p.landmarks.size())
+            throw std::logic_error("known-association landmark tables diverged");
+        (void)inserted;
+    }
+    p.landmarks.push_back(initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1));
+}
+
+namespace
+{
+TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rng)
+{
+    Eigen::LLT<Matrix3> llt(g.cov);
+    if (llt.info() != Eigen::Success) return g.mean;  // degenerate (e.g. no motion)
+    Vector3 n;
+    for (int i = 0; i < 3; i++) n[i] = rng.drawGaussian1D_normalized();
+    const Vector3 d = llt.matrixL() * n;
+    return {g.mean.x + d[0], g.mean.y + d[1], wrapAngle(g.mean.phi + d[2])};
+}
+}  // namespace
+
+void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
+                                 const std::vector<Measurement>& measurements)
+{
+    const Matrix3 J = composeJacobianIncrement(p.pose);
+    PoseGaussian pose;
+    pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
+
+    switch (options.algorithm)
+    {
+        case Algorithm::FastSLAM1:
+        {
+            p.pose = compose(p.pose, motion.sample(m_rng));
+            for (const Measurement& m : measurements)
+            {
+                const Association a = associate(p, p.pose, nullptr, m, false);
+                if (a.index < 0)
+                {
+                    addLandmark(p, p.pose, m);
+                    logW += newLandmarkLogWeight(m);
+                    continue;
+                }
+                logW += a.logLik;
+                updateLandmark(p.landmarks[a.index], a.pred, m.z, m.R);
+            }
+            break;
+        }
+        case Algorithm::FastSLAM2:
+        {
+            // Proposal: the odometry prediction corrected by every associated measurement in
+            // turn; weight: each measurement's likelihood under the proposal so far.
+            pose.mean = compose(p.pose, motion.mean());
+            std::vector<std::pair<int, const Measurement*>> updates;
+            updates.reserve(measurements.size());
+            for (const Measurement& m : measurements)
+            {
+                const Association a = associate(p, pose.mean, &pose.cov, m, false);
+                updates.emplace_back(a.index, &m);
+                if (a.index < 0)
+                {
+                    logW += newLandmarkLogWeight(m);
+                    continue;
+                }
+                logW += a.logLik;
+                correctPose(pose, a.pred, a.Q, m.z);
+            }
+            p.pose = sampleGaussian(pose, m_rng);
+            for (const auto& [index, m] : updates)
+            {
+                if (index < 0)
+                {
+                    addLandmark(p, p.pose, *m);
+                    continue;
+                }
+                Landmark& lm = p.landmarks[index];
+                updateLandmark(lm, predictMeasurement(p.pose, m->sensor, lm.mean), m->z, m->R);
+            }
+            break;
+        }
+        case Algorithm::CESLAM:
+        case Algorithm::ACSLAM:
+        {
+            pose.mean = compose(p.pose, motion.sample(m_rng));
+            for (const Measurement& m : measurements)
+            {
+                const Association a = associate(
+                    p, pose.mean, options.pose_uncertainty_in_association ? &pose.cov : nullptr, m,
+                    true);
+                if (a.index < 0)
+                {
+                    addLandmark(p, pose.mean, m);
+                    logW += newLandmarkLogWeight(m);
+                    continue;
+                }
+                logW += a.logLik;  // eq. 3, at the pose before this correction
+                correctPose(pose, a.pred, a.Q, m.z);
+                Landmark& lm = p.landmarks[a.index];
+                updateLandmark(lm, predictMeasurement(pose.mean, m.sensor, lm.mean), m.z, m.R);
+            }
+            p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
+                                                                   : sampleGaussian(pose, m_rng);
+            break;
+        }
+    }
+}
+
+void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    const std::vector<double> logW = logWeights();
+    const double ess = effectiveSampleSize(logW);
+    std::vector<size_t> indices;
+    if (options.algorithm == Algorithm::ACSLAM)
+    {
+        const size_t n = particleCountFromEss(ess, logW.size(), options.min_particles,
+                                              options.max_particles);
+        indices = tournamentSelection(logW, n, options.tournament_size, m_rng);
+    }
+    else
+    {
+        if (ess >= pfOpts.BETA * logW.size()) return;
+        indices = proportionalResampling(pfOpts.resamplingMethod, logW, logW.size(), m_rng);
+    }
+    performSubstitution(indices);
+    for (auto& p : m_particles) p.log_w = 0;
+}
+
+void FastSlamPdf::prediction_and_update_pfStandardProposal(
+    const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+    const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    if (!pfOpts.adaptiveSampleSize)
+        throw std::invalid_argument(
+            "[PF_options] adaptiveSampleSize must be true: acslam's PDF resamples itself "
+            "(MRPT 2.5.8's resampling leaves stale weights)");
+    if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
+    if (m_steps > 0) resample(pfOpts);
+
+    const auto odometry = action ? action->getBestMovementEstimation() : nullptr;
+    const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
+    const std::vector<Measurement> measurements =
+        sf ? measurementsOf(*sf) : std::vector<Measurement>{};
+    for (auto& p : m_particles) updateParticle(p.d, p.log_w, motion, measurements);
+    m_steps++;
+}
+
+void FastSlamPdf::prediction_and_update_pfOptimalProposal(
+    const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+    const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    prediction_and_update_pfStandardProposal(action, sf, pfOpts);
+}
+
+}  // namespace acslam

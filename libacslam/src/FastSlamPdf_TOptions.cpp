@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file FastSlamPdf_TOptions.cpp
+ * @brief INI loading, validation and self-documenting saving of FastSlamPdf::TOptions.
+ */
+#include <acslam/FastSlamPdf.h>
+
+#include "detail/ini.h"
+
+namespace acslam
+{
+void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
+                                               const std::string& s)
+{
+    using namespace detail;
+    algorithm = readEnum(c, s, "algorithm", algorithm);
+    use_landmark_ids = readBool(c, s, "use_landmark_ids", use_landmark_ids);
+    association_threshold_type =
+        readEnum(c, s, "association_threshold_type", association_threshold_type);
+    association_threshold = readDouble(c, s, "association_threshold", association_threshold);
+    visibility_margin_sigma = readDouble(c, s, "visibility_margin_sigma", visibility_margin_sigma);
+    corrected_pose = readEnum(c, s, "corrected_pose", corrected_pose);
+    pose_uncertainty_in_association =
+        readBool(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association);
+    min_particles = readUnsigned(c, s, "min_particles", min_particles);
+    max_particles = readUnsigned(c, s, "max_particles", max_particles);
+    tournament_size = readUnsigned(c, s, "tournament_size", tournament_size);
+    std_range = readDouble(c, s, "std_range", std_range);
+    std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
+    min_range = readDouble(c, s, "min_range", min_range);
+    max_range = readDouble(c, s, "max_range", max_range);
+    field_of_view = readDegrees(c, s, "field_of_view_deg", field_of_view);
+    sensor_pose_from_rawlog = readBool(c, s, "sensor_pose_from_rawlog", sensor_pose_from_rawlog);
+    sensor_pose.x = readDouble(c, s, "sensor_x", sensor_pose.x);
+    sensor_pose.y = readDouble(c, s, "sensor_y", sensor_pose.y);
+    sensor_pose.phi = readDegrees(c, s, "sensor_yaw_deg", sensor_pose.phi);
+    motion.loadFromConfigFile(c, s);
+
+    if (association_threshold_type == ThresholdType::Mahalanobis)
+        requireKey(association_threshold > 0, s, "association_threshold", association_threshold,
+                   "must be > 0 (a Mahalanobis distance)");
+    requireKey(visibility_margin_sigma >= 0, s, "visibility_margin_sigma",
+               visibility_margin_sigma, "must be >= 0");
+    requireKey(min_particles >= 1, s, "min_particles", min_particles, "must be >= 1");
+    requireKey(max_particles >= min_particles, s, "max_particles", max_particles,
+               "must be >= min_particles");
+    requireKey(tournament_size >= 1, s, "tournament_size", tournament_size, "must be >= 1");
+    requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
+    requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing),
+               "must be >= 0");
+    requireKey(max_range >= 0, s, "max_range", max_range, "must be >= 0");
+    requireKey(field_of_view >= 0 && field_of_view <= 2 * M_PI, s, "field_of_view_deg",
+               mrpt::RAD2DEG(field_of_view), "must be in [0, 360]");
+}
+
+void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
+                                             const std::string& s) const
+{
+    using namespace detail;
+    writeKey(c, s, "algorithm", algorithm, "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM");
+    writeKey(c, s, "use_landmark_ids", use_landmark_ids,
+             "true: associate by the observations' landmarkID (known association)");
+    writeKey(c, s, "association_threshold_type", association_threshold_type,
+             "Mahalanobis: threshold is a distance [sigma] | LogLikelihood: threshold is a "
+             "log-likelihood [nats] (eq. 3, range in m, bearing in rad)");
+    writeKey(c, s, "association_threshold", association_threshold,
+             "a measurement joins its most likely landmark if within it, else starts a new one");
+    writeKey(c, s, "visibility_margin_sigma", visibility_margin_sigma,
+             "CESLAM/ACSLAM: skip landmarks predicted out of range or view by more than this "
+             "[sigma]");
+    writeKey(c, s, "corrected_pose", corrected_pose,
+             "CESLAM/ACSLAM: Mean (take the corrected mean of eq. 5) | Sample (draw from it)");
+    writeKey(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association,
+             "CESLAM/ACSLAM: true: S = H_x Sigma_x H_x^T + H_m P H_m^T + R for association and "
+             "weight; false: eq. 4 as printed (no pose term)");
+    writeKey(c, s, "min_particles", min_particles, "ACSLAM: fewest particles");
+    writeKey(c, s, "max_particles", max_particles, "ACSLAM: most particles");
+    writeKey(c, s, "tournament_size", tournament_size,
+             "ACSLAM: particles per tournament (k); the heaviest of k wins");
+    writeKey(c, s, "std_range", std_range, "range noise, 1-sigma [m]; 0: from each observation");
+    writeDegrees(c, s, "std_bearing_deg", std_bearing,
+                 "bearing noise, 1-sigma [deg]; 0: from each observation");
+    writeKey(c, s, "min_range", min_range, "[m]; negative: from each observation");
+    writeKey(c, s, "max_range", max_range, "[m]; 0: from each observation (0 there: unlimited)");
+    writeDegrees(c, s, "field_of_view_deg", field_of_view, "[deg]; 0: from each observation");
+    writeKey(c, s, "sensor_pose_from_rawlog", sensor_pose_from_rawlog,
+             "true: sensorLocationOnRobot of each observation; false: sensor_x/y/yaw_deg");
+    writeKey(c, s, "sensor_x", sensor_pose.x, "sensor position on the robot [m]");
+    writeKey(c, s, "sensor_y", sensor_pose.y, "[m]");
+    writeDegrees(c, s, "sensor_yaw_deg", sensor_pose.phi, "[deg]");
+    motion.saveToConfigFile(c, s);
+}
+
+}  // namespace acslam

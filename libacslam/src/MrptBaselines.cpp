@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file MrptBaselines.cpp
+ * @brief In-process runs of mrpt::slam::CRangeBearingKFSLAM2D.
+ */
+#include <acslam/MrptBaselines.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/poses/CPosePDFGaussian.h>
+#include <mrpt/slam/CRangeBearingKFSLAM2D.h>
+
+#include <ctime>
+
+namespace acslam
+{
+namespace
+{
+double cpuNow()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/** A copy of `sf` whose bearing-range observations carry landmarkID = -1. */
+mrpt::obs::CSensoryFrame::Ptr withoutIds(const mrpt::obs::CSensoryFrame& sf)
+{
+    auto out = mrpt::obs::CSensoryFrame::Create();
+    for (const auto& o : sf)
+    {
+        if (auto br = std::dynamic_pointer_cast<mrpt::obs::CObservationBearingRange>(o))
+        {
+            auto copy = std::make_shared<mrpt::obs::CObservationBearingRange>(*br);
+            for (auto& d : copy->sensedData) d.landmarkID = -1;
+            out->insert(copy);
+        }
+        else
+            out->insert(o);
+    }
+    return out;
+}
+}  // namespace
+
+BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
+{
+    mrpt::slam::CRangeBearingKFSLAM2D ekf;
+    ekf.setVerbosityLevel(mrpt::system::LVL_ERROR);
+    ekf.KF_options.verbosity_level = mrpt::system::LVL_ERROR;
+    ekf.options.std_sensor_range = static_cast<float>(options.std_range);
+    ekf.options.std_sensor_yaw = static_cast<float>(options.std_bearing);
+    for (const Step& s : rawlog.steps)
+    {
+        const auto br = s.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+        if (!br) continue;
+        if (options.std_range <= 0) ekf.options.std_sensor_range = br->sensor_std_range;
+        if (options.std_bearing <= 0) ekf.options.std_sensor_yaw = br->sensor_std_yaw;
+        break;
+    }
+    ekf.options.data_assoc_method =
+        options.use_jcbb ? mrpt::slam::assocJCBB : mrpt::slam::assocNN;
+
+    // Zero motion for steps without odometry:
+    auto still = mrpt::obs::CActionCollection::Create();
+    {
+        mrpt::obs::CActionRobotMovement2D move;
+        mrpt::obs::CActionRobotMovement2D::TMotionModelOptions mo;
+        mo.gaussianModel.minStdXY = 1e-4;
+        mo.gaussianModel.minStdPHI = 1e-5;
+        move.computeFromOdometry(mrpt::poses::CPose2D(), mo);
+        still->insert(move);
+    }
+
+    BaselineRun run;
+    for (const Step& s : rawlog.steps)
+    {
+        auto action = s.action ? s.action : still;
+        auto frame = options.hide_landmark_ids ? withoutIds(*s.frame) : s.frame;
+        const double t0 = cpuNow();
+        ekf.processActionObservation(action, frame);
+        run.filter_cpu_s += cpuNow() - t0;
+        mrpt::poses::CPosePDFGaussian pose;
+        ekf.getCurrentRobotPose(pose);
+        run.path.push_back({pose.mean.x(), pose.mean.y(), pose.mean.phi()});
+    }
+    return run;
+}
+
+}  // namespace acslam

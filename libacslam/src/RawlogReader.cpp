@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file RawlogReader.cpp
+ * @brief Rawlog to steps, for all three layouts, with validation that names the entry.
+ */
+#include <acslam/RawlogReader.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/poses/CPosePDF.h>
+#include <mrpt/serialization/CArchive.h>
+#include <mrpt/system/filesystem.h>
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+namespace acslam
+{
+using namespace mrpt::obs;
+
+std::string toString(RawlogLayout layout)
+{
+    switch (layout)
+    {
+        case RawlogLayout::SensoryFrameFirst: return "SensoryFrameFirst";
+        case RawlogLayout::ActionFirst: return "ActionFirst";
+        case RawlogLayout::ObservationOnly: return "ObservationOnly";
+    }
+    return "?";
+}
+
+namespace
+{
+/** Builds the error "FILE: entry N: what". */
+struct EntryError
+{
+    const std::string& path;
+    size_t entry;
+    [[noreturn]] void operator()(const std::string& what) const
+    {
+        throw std::runtime_error(path + ": entry " + std::to_string(entry) + ": " + what);
+    }
+};
+
+size_t checkBearingRange(const CObservationBearingRange& obs, const EntryError& fail)
+{
+    for (size_t i = 0; i < obs.sensedData.size(); i++)
+    {
+        const auto& d = obs.sensedData[i];
+        if (!std::isfinite(d.range) || d.range < 0)
+            fail("measurement " + std::to_string(i) + " has range " + std::to_string(d.range) +
+                 " (must be finite and >= 0)");
+        if (!std::isfinite(d.yaw))
+            fail("measurement " + std::to_string(i) + " has a non-finite bearing");
+    }
+    return obs.sensedData.size();
+}
+
+void checkAction(const CActionCollection& acts, const EntryError& fail)
+{
+    const auto odo = acts.getBestMovementEstimation();
+    if (!odo) return;
+    if (!odo->poseChange) fail("odometry action without a pose change");
+    const auto m = odo->poseChange->getMeanVal();
+    const auto& r = odo->rawOdometryIncrementReading;
+    if (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.phi()) ||
+        !std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.phi()))
+        fail("odometry increment is not finite");
+}
+
+/** The bearing-range observation of a frame, for its timestamp; null if none. */
+CObservationBearingRange::Ptr bearingRangeOf(const CSensoryFrame& sf)
+{
+    return sf.getObservationByClass<CObservationBearingRange>();
+}
+}  // namespace
+
+Rawlog readRawlog(const std::string& path)
+{
+    if (!mrpt::system::fileExists(path)) throw std::runtime_error(path + ": no such file");
+    mrpt::io::CFileGZInputStream file;
+    if (!file.open(path)) throw std::runtime_error(path + ": cannot open");
+    auto in = mrpt::serialization::archiveFrom(file);
+
+    Rawlog log;
+    log.path = path;
+    std::optional<RawlogLayout> layout;
+    const auto setLayout = [&](RawlogLayout l, const EntryError& fail) {
+        if (!layout) layout = l;
+        const bool obsOnly = *layout == RawlogLayout::ObservationOnly;
+        if (obsOnly != (l == RawlogLayout::ObservationOnly))
+            fail("mixes top-level observations with sensory frames and actions");
+    };
+
+    CActionCollection::Ptr pendingAction;  // frame layouts: odometry since the last step
+    bool sawOdometry = false;
+    // Observation-only layout: latest odometry, odometry at the last step, frame being built.
+    std::optional<mrpt::poses::CPose2D> lastOdometry, odometryAtLastStep;
+    auto pendingFrame = CSensoryFrame::Create();
+
+    for (size_t entry = 0;; entry++)
+    {
+        const EntryError fail{path, entry};
+        mrpt::serialization::CSerializable::Ptr obj;
+        const uint64_t before = file.getPosition();
+        try
+        {
+            obj = in.ReadObject();
+        }
+        catch (const mrpt::serialization::CExceptionEOF&)
+        {
+            if (file.getPosition() != before) fail("file is truncated");
+            break;
+        }
+        catch (const std::exception& e)
+        {
+            fail(entry == 0 ? "not an MRPT rawlog (cannot deserialize its first object)"
+                            : "corrupt or truncated entry");
+        }
+        log.entries++;
+        if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj))
+        {
+            setLayout(pendingAction || sawOdometry ? RawlogLayout::ActionFirst
+                                                   : RawlogLayout::SensoryFrameFirst,
+                      fail);
+            size_t n = 0;
+            for (const auto& o : *sf)
+                if (auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o))
+                    n += checkBearingRange(*br, fail);
+            Step step;
+            step.action = std::move(pendingAction);
+            step.frame = sf;
+            const auto br = bearingRangeOf(*sf);
+            step.timestamp = br ? br->timestamp : (sf->size() ? (*sf->begin())->timestamp
+                                                              : mrpt::Clock::time_point{});
+            step.entry = entry;
+            log.measurements += n;
+            log.steps.push_back(std::move(step));
+            pendingAction.reset();
+        }
+        else if (auto acts = std::dynamic_pointer_cast<CActionCollection>(obj))
+        {
+            setLayout(layout.value_or(RawlogLayout::ActionFirst), fail);
+            if (pendingAction) fail("two actions without a sensory frame between them");
+            checkAction(*acts, fail);
+            if (acts->getBestMovementEstimation()) sawOdometry = true;
+            pendingAction = acts;
+        }
+        else if (auto o = std::dynamic_pointer_cast<CObservation>(obj))
+        {
+            setLayout(RawlogLayout::ObservationOnly, fail);
+            if (auto odo = std::dynamic_pointer_cast<CObservationOdometry>(o))
+            {
+                const auto& p = odo->odometry;
+                if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.phi()))
+                    fail("odometry reading is not finite");
+                lastOdometry = p;
+                sawOdometry = true;
+                continue;
+            }
+            pendingFrame->insert(o);
+            auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o);
+            if (!br) continue;
+            Step step;
+            if (lastOdometry && odometryAtLastStep)
+            {
+                auto move = CActionRobotMovement2D::Create();
+                move->timestamp = br->timestamp;
+                move->computeFromOdometry(*lastOdometry - *odometryAtLastStep,
+                                          CActionRobotMovement2D::TMotionModelOptions());
+                step.action = CActionCollection::Create();
+                step.action->insert(*move);
+            }
+            if (lastOdometry) odometryAtLastStep = lastOdometry;
+            log.measurements += checkBearingRange(*br, fail);
+            step.frame = pendingFrame;
+            step.timestamp = br->timestamp;
+            step.entry = entry;
+            log.steps.push_back(std::move(step));
+            pendingFrame = CSensoryFrame::Create();
+        }
+        else
+        {
+            fail(std::string("unexpected class ") + obj->GetRuntimeClass()->className +
+                 " (expected CSensoryFrame, CActionCollection or CObservation)");
+        }
+    }
+    log.layout = layout.value_or(RawlogLayout::SensoryFrameFirst);
+    if (log.steps.empty())
+        throw std::runtime_error(path + ": no sensory frames or observations (" +
+                                 std::to_string(log.entries) + " entries)");
+    if (!sawOdometry)
+        throw std::runtime_error(path +
+                                 ": no odometry (CActionRobotMovement2D or CObservationOdometry)");
+    if (log.measurements == 0)
+        throw std::runtime_error(
+            path + ": no CObservationBearingRange measurements: acslam needs range-bearing "
+                   "landmark observations");
+    return log;
+}
+
+}  // namespace acslam

@@ -1,0 +1,370 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file SlamRun.cpp
+ * @brief A whole SLAM run: configuration, the filter loop, metrics and output files.
+ */
+#include <acslam/GroundTruth.h>
+#include <acslam/Resampling.h>
+#include <acslam/SlamRun.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/poses/CPosePDF.h>
+#include <mrpt/system/filesystem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "detail/errors.h"
+#include "detail/ini.h"
+
+namespace acslam
+{
+using mrpt::bayes::CParticleFilter;
+namespace
+{
+constexpr const char* kRunSection = "SLAM_App";
+constexpr const char* kPfSection = "PF_options";
+constexpr const char* kSlamSection = "FastSLAM";
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string resolve(const std::string& path, const std::string& baseDir)
+{
+    if (path.empty() || path.front() == '/') return path;
+    return baseDir + "/" + path;
+}
+
+void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
+                   const mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+    using namespace detail;
+    o.PF_algorithm = readEnum(c, s, "PF_algorithm", o.PF_algorithm);
+    o.resamplingMethod = readEnum(c, s, "resamplingMethod", o.resamplingMethod);
+    o.adaptiveSampleSize = readBool(c, s, "adaptiveSampleSize", o.adaptiveSampleSize);
+    o.BETA = readDouble(c, s, "BETA", o.BETA);
+    o.sampleSize = readUnsigned(c, s, "sampleSize", o.sampleSize);
+    requireKey(o.PF_algorithm == CParticleFilter::pfStandardProposal ||
+                   o.PF_algorithm == CParticleFilter::pfOptimalProposal,
+               s, "PF_algorithm", o.PF_algorithm,
+               "must be pfStandardProposal or pfOptimalProposal ([FastSLAM] algorithm picks "
+               "the algorithm)");
+    requireKey(o.resamplingMethod != CParticleFilter::prResidual, s, "resamplingMethod",
+               o.resamplingMethod, "prResidual is not supported");
+    requireKey(o.adaptiveSampleSize, s, "adaptiveSampleSize", o.adaptiveSampleSize,
+               "must be true: acslam's PDF resamples itself (MRPT 2.5.8's resampling leaves "
+               "stale weights)");
+    requireKey(o.BETA >= 0 && o.BETA <= 1, s, "BETA", o.BETA, "must be in [0, 1]");
+    requireKey(o.sampleSize >= 1, s, "sampleSize", o.sampleSize, "must be >= 1");
+}
+
+/** Every key of `section` in `ini` must be one that `saved` (the options written out) has. */
+void rejectUnknownKeys(const mrpt::config::CConfigFileBase& ini,
+                       const mrpt::config::CConfigFileBase& saved, const std::string& section)
+{
+    std::vector<std::string> known, given;
+    saved.getAllKeys(section, known);
+    ini.getAllKeys(section, given);
+    const std::set<std::string> knownSet(known.begin(), known.end());
+    for (const auto& k : given)
+        if (!knownSet.count(k))
+            throw std::invalid_argument("INI [" + section + "] " + k +
+                                        ": unknown key (see acslam-cli run --dump-defaults)");
+}
+
+double threadCpuSeconds()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+}  // namespace
+
+void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
+                                        const std::string& s)
+{
+    using namespace detail;
+    rawlog = c.read_string(s, "rawlog", rawlog);
+    ground_truth = c.read_string(s, "ground_truth", ground_truth);
+    random_seed = readUnsigned(c, s, "random_seed", random_seed);
+    estimate = readEnum(c, s, "estimate", estimate);
+}
+
+void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
+{
+    using namespace detail;
+    writeKey(c, s, "rawlog", rawlog, "input rawlog (relative paths: to this INI's folder)");
+    writeKey(c, s, "ground_truth", ground_truth,
+             "robot path, one row per step, MRPT format x y z yaw pitch roll (optional)");
+    writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
+    writeKey(c, s, "estimate", estimate,
+             "BestParticle (heaviest particle, as the paper) | WeightedMean");
+}
+
+SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const std::string& baseDir)
+{
+    SlamConfig cfg;
+    cfg.pf.adaptiveSampleSize = true;
+    cfg.pf.sampleSize = 20;
+    cfg.pf.resamplingMethod = CParticleFilter::prSystematic;
+    mrpt::config::CConfigFileMemory saved;
+    cfg.saveToIni(saved);
+    mrpt::config::CConfigFileMemory reparsed(saved.getContent());
+    for (const char* s : {kRunSection, kPfSection, kSlamSection})
+        rejectUnknownKeys(ini, reparsed, s);
+
+    cfg.run.loadFromConfigFile(ini, kRunSection);
+    cfg.run.rawlog = resolve(cfg.run.rawlog, baseDir);
+    cfg.run.ground_truth = resolve(cfg.run.ground_truth, baseDir);
+    loadPfOptions(cfg.pf, ini, kPfSection);
+    cfg.slam.loadFromConfigFile(ini, kSlamSection);
+    if (cfg.slam.algorithm == Algorithm::ACSLAM)
+        detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
+                               cfg.pf.sampleSize <= cfg.slam.max_particles,
+                           kPfSection, "sampleSize", cfg.pf.sampleSize,
+                           "ACSLAM starts with sampleSize particles: must be within "
+                           "[FastSLAM] min_particles..max_particles");
+    return cfg;
+}
+
+void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
+{
+    run.saveToConfigFile(ini, kRunSection);
+    {
+        auto& c = ini;
+        const std::string s = kPfSection;
+        using namespace detail;
+        writeKey(c, s, "PF_algorithm", pf.PF_algorithm,
+                 "pfStandardProposal | pfOptimalProposal: both run [FastSLAM] algorithm");
+        writeKey(c, s, "resamplingMethod", pf.resamplingMethod,
+                 "prMultinomial | prStratified | prSystematic (all but ACSLAM, which uses "
+                 "tournament selection)");
+        writeKey(c, s, "adaptiveSampleSize", pf.adaptiveSampleSize,
+                 "must be true: the PDF resamples itself");
+        writeKey(c, s, "BETA", pf.BETA,
+                 "all but ACSLAM resample when ESS < BETA * M (ACSLAM: every step)");
+        writeKey(c, s, "sampleSize", pf.sampleSize,
+                 "particles (ACSLAM: the initial count, within min/max_particles)");
+    }
+    slam.saveToConfigFile(ini, kSlamSection);
+}
+
+std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
+{
+    std::vector<TPose2D> out;
+    TPose2D pose{0, 0, 0};
+    for (const Step& s : rawlog.steps)
+    {
+        if (s.action)
+            if (const auto odo = s.action->getBestMovementEstimation())
+            {
+                const auto m = odo->poseChange->getMeanVal();
+                pose = compose(pose, {m.x(), m.y(), m.phi()});
+            }
+        out.push_back(pose);
+    }
+    return out;
+}
+
+SlamResult runSlam(const SlamConfig& config)
+{
+    if (config.run.rawlog.empty())
+        throw std::invalid_argument("no rawlog: give --rawlog or [SLAM_App] rawlog");
+    const Rawlog rawlog = readRawlog(config.run.rawlog);
+    std::vector<TPose2D> gt;
+    if (!config.run.ground_truth.empty())
+    {
+        gt = relativeToFirst(loadRobotPath(config.run.ground_truth));
+        if (gt.size() != rawlog.steps.size())
+            throw std::runtime_error(config.run.ground_truth + ": " + std::to_string(gt.size()) +
+                                     " ground-truth rows but " + rawlog.path + " has " +
+                                     std::to_string(rawlog.steps.size()) +
+                                     " steps (one row per step expected)");
+    }
+    return runSlam(config, rawlog, gt);
+}
+
+SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
+                   const std::vector<TPose2D>& groundTruth)
+{
+    SlamResult r;
+    r.config = config;
+    r.layout = toString(rawlog.layout);
+    r.groundTruth = groundTruth;
+    r.odometryPath = odometryPath(rawlog);
+
+    FastSlamPdf pdf(config.pf.sampleSize);
+    pdf.options = config.slam;
+    pdf.setSeed(config.run.random_seed);
+    CParticleFilter pf;
+    pf.m_options = config.pf;
+    pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+
+    const bool haveGt = !groundTruth.empty();
+    double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0, sumParticles = 0;
+    r.min_particles = std::numeric_limits<size_t>::max();
+    for (size_t k = 0; k < rawlog.steps.size(); k++)
+    {
+        const Step& step = rawlog.steps[k];
+        const double t0 = threadCpuSeconds();
+        try
+        {
+            pf.executeOn(pdf, step.action.get(), step.frame.get());
+        }
+        catch (const std::exception& e)
+        {
+            throw std::runtime_error(rawlog.path + ": entry " + std::to_string(step.entry) +
+                                     ": " + detail::innermostMessage(e));
+        }
+        StepRecord rec;
+        rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
+                                                                     : pdf.weightedMeanPose();
+        rec.cpu_s = threadCpuSeconds() - t0;
+        const double t = mrpt::Clock::toDouble(step.timestamp);
+        rec.time = t > 0 ? t : static_cast<double>(k);
+        rec.particles = pdf.particlesCount();
+        rec.ess = effectiveSampleSize(pdf.logWeights());
+        rec.landmarks = pdf.bestParticle().landmarks.size();
+        if (haveGt)
+        {
+            const TPose2D& g = groundTruth[k];
+            rec.position_error_m = std::hypot(rec.pose.x - g.x, rec.pose.y - g.y);
+            rec.yaw_error_rad = wrapAngle(rec.pose.phi - g.phi);
+            sumE += *rec.position_error_m;
+            sumE2 += mrpt::square(*rec.position_error_m);
+            sumYaw2 += mrpt::square(*rec.yaw_error_rad);
+            sumOdo2 += mrpt::square(std::hypot(r.odometryPath[k].x - g.x, r.odometryPath[k].y - g.y));
+            r.max_position_error_m = std::max(r.max_position_error_m, *rec.position_error_m);
+        }
+        r.filter_cpu_s += rec.cpu_s;
+        sumParticles += rec.particles;
+        r.min_particles = std::min(r.min_particles, rec.particles);
+        r.max_particles = std::max(r.max_particles, rec.particles);
+        r.steps.push_back(rec);
+    }
+    const double n = static_cast<double>(r.steps.size());
+    r.mean_particles = sumParticles / n;
+    r.landmarks = pdf.bestParticle().landmarks;
+    if (haveGt)
+    {
+        r.position_rmse_m = std::sqrt(sumE2 / n);
+        r.mean_position_error_m = sumE / n;
+        r.final_position_error_m = *r.steps.back().position_error_m;
+        r.yaw_rmse_deg = mrpt::RAD2DEG(std::sqrt(sumYaw2 / n));
+        r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
+    }
+    else
+    {
+        r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
+        r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+    }
+    return r;
+}
+
+namespace
+{
+std::string num(double x)
+{
+    if (!std::isfinite(x)) return "null";
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.9g", x);
+    return buf;
+}
+std::string quoted(const std::string& s)
+{
+    std::string o = "\"";
+    for (char ch : s)
+    {
+        if (ch == '"' || ch == '\\') o += '\\';
+        o += ch;
+    }
+    return o + "\"";
+}
+}  // namespace
+
+std::string metricsJson(const SlamResult& r)
+{
+    using mrpt::typemeta::TEnumType;
+    const std::vector<std::pair<std::string, std::string>> kv = {
+        {"algorithm", quoted(TEnumType<Algorithm>::value2name(r.config.slam.algorithm))},
+        {"seed", std::to_string(r.config.run.random_seed)},
+        {"rawlog", quoted(r.config.run.rawlog)},
+        {"rawlog_layout", quoted(r.layout)},
+        {"ground_truth", quoted(r.config.run.ground_truth)},
+        {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.run.estimate))},
+        {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
+        {"steps", std::to_string(r.steps.size())},
+        {"position_rmse_m", num(r.position_rmse_m)},
+        {"mean_position_error_m", num(r.mean_position_error_m)},
+        {"max_position_error_m", num(r.max_position_error_m)},
+        {"final_position_error_m", num(r.final_position_error_m)},
+        {"yaw_rmse_deg", num(r.yaw_rmse_deg)},
+        {"odometry_position_rmse_m", num(r.odometry_position_rmse_m)},
+        {"landmarks_estimated", std::to_string(r.landmarks.size())},
+        {"mean_particles", num(r.mean_particles)},
+        {"min_particles", std::to_string(r.min_particles)},
+        {"max_particles", std::to_string(r.max_particles)},
+        {"filter_cpu_s", num(r.filter_cpu_s)},
+        {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
+    };
+    std::string out = "{\n";
+    for (size_t i = 0; i < kv.size(); i++)
+        out += "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
+    return out + "}\n";
+}
+
+void writeRunOutputs(const SlamResult& r, const std::string& dir)
+{
+    if (!mrpt::system::directoryExists(dir) && !mrpt::system::createDirectory(dir))
+        throw std::runtime_error(dir + ": cannot create output directory");
+    const auto open = [&](const std::string& name) {
+        std::ofstream f(dir + "/" + name);
+        if (!f) throw std::runtime_error(dir + "/" + name + ": cannot write");
+        return f;
+    };
+    char buf[256];
+    {
+        auto f = open("trajectory.tum");
+        f << "# t x y z qx qy qz qw (TUM); estimate of each step\n";
+        for (const auto& s : r.steps)
+        {
+            std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f 0 0 0 %.9f %.9f\n", s.time, s.pose.x,
+                          s.pose.y, std::sin(0.5 * s.pose.phi), std::cos(0.5 * s.pose.phi));
+            f << buf;
+        }
+    }
+    {
+        auto f = open("landmarks.txt");
+        f << "% x y cov_xx cov_xy cov_yy   (best particle's map, [m] and [m^2])\n";
+        for (const auto& lm : r.landmarks)
+        {
+            std::snprintf(buf, sizeof(buf), "%.9f %.9f %.9g %.9g %.9g\n", lm.mean[0], lm.mean[1],
+                          lm.cov(0, 0), lm.cov(0, 1), lm.cov(1, 1));
+            f << buf;
+        }
+    }
+    {
+        auto f = open("steps.csv");
+        f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m\n";
+        for (size_t k = 0; k < r.steps.size(); k++)
+        {
+            const auto& s = r.steps[k];
+            std::snprintf(buf, sizeof(buf), "%zu,%.6f,%zu,%.6g,%zu,%.9f,%.9f,%.9f,%.9f,", k, s.time,
+                          s.particles, s.ess, s.landmarks, s.cpu_s, s.pose.x, s.pose.y, s.pose.phi);
+            f << buf << (s.position_error_m ? num(*s.position_error_m) : "") << "\n";
+        }
+    }
+    open("metrics.json") << metricsJson(r);
+    {
+        mrpt::config::CConfigFileMemory ini;
+        r.config.saveToIni(ini);
+        open("config.ini") << "# The configuration of this run, every key explicit.\n"
+                           << ini.getContent();
+    }
+}
+
+}  // namespace acslam

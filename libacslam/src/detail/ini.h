@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file ini.h
+ * @brief Private helpers to read, write and validate INI options with clear errors.
+ */
+#pragma once
+
+#include <mrpt/config/CConfigFileBase.h>
+#include <mrpt/core/bits_math.h>
+
+#include <mrpt/typemeta/TEnumType.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace acslam::detail
+{
+/** Throws std::invalid_argument "[section] key = value: why" unless `ok`. */
+template <typename T>
+void requireKey(bool ok, const std::string& section, const std::string& key, const T& value,
+                const std::string& why)
+{
+    if (ok) return;
+    std::ostringstream o;
+    o << "INI [" << section << "] " << key << " = " << value << ": " << why;
+    throw std::invalid_argument(o.str());
+}
+
+/** A finite number under `key` (default when absent); garbage or NaN is an error. */
+inline double readDouble(const mrpt::config::CConfigFileBase& c, const std::string& s,
+                         const std::string& key, double def)
+{
+    const std::string v = c.read_string_first_word(s, key, "");
+    if (v.empty()) return def;
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    requireKey(end && *end == '\0' && std::isfinite(x), s, key, v, "not a finite number");
+    return x;
+}
+/** An angle stored in radians, written in the INI in degrees under `key`. */
+inline double readDegrees(const mrpt::config::CConfigFileBase& c, const std::string& s,
+                          const std::string& key, double radians)
+{
+    return mrpt::DEG2RAD(readDouble(c, s, key, mrpt::RAD2DEG(radians)));
+}
+/** A non-negative integer under `key`. */
+inline unsigned readUnsigned(const mrpt::config::CConfigFileBase& c, const std::string& s,
+                             const std::string& key, unsigned def)
+{
+    const std::string v = c.read_string_first_word(s, key, "");
+    if (v.empty()) return def;
+    char* end = nullptr;
+    const long long x = std::strtoll(v.c_str(), &end, 10);
+    requireKey(end && *end == '\0' && x >= 0 && x <= 0x7fffffff, s, key, v,
+               "not a non-negative integer");
+    return static_cast<unsigned>(x);
+}
+/** true/false (also 1/0, yes/no) under `key`. */
+inline bool readBool(const mrpt::config::CConfigFileBase& c, const std::string& s,
+                     const std::string& key, bool def)
+{
+    const std::string v = c.read_string_first_word(s, key, "");
+    if (v.empty()) return def;
+    if (v == "true" || v == "1" || v == "yes" || v == "TRUE" || v == "True") return true;
+    if (v == "false" || v == "0" || v == "no" || v == "FALSE" || v == "False") return false;
+    requireKey(false, s, key, v, "not a boolean (true or false)");
+    return def;
+}
+/** An enum by name under `key`; an unknown name is an error listing the valid ones. */
+template <typename E>
+E readEnum(const mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& key,
+           E def)
+{
+    const std::string v = c.read_string_first_word(s, key, "");
+    if (v.empty()) return def;
+    E out = def;
+    if (mrpt::typemeta::TEnumType<E>::getBimap().inverse(v, out)) return out;
+    std::string valid;
+    for (const auto& kv : mrpt::typemeta::TEnumType<E>::getBimap().m_v2k)
+        valid += (valid.empty() ? "" : " | ") + kv.first;
+    requireKey(false, s, key, v, "unknown value (valid: " + valid + ")");
+    return def;
+}
+inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
+                         const std::string& key, double radians, const std::string& comment)
+{
+    c.write(s, key, mrpt::RAD2DEG(radians), mrpt::config::MRPT_SAVE_NAME_PADDING(),
+            mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+}
+/** A value written with a comment, under an explicit key. */
+template <typename T>
+void writeKey(mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& key,
+              const T& value, const std::string& comment)
+{
+    c.write(s, key, value, mrpt::config::MRPT_SAVE_NAME_PADDING(),
+            mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+}
+
+}  // namespace acslam::detail
