@@ -1,1 +1,17 @@
-
+# Catch2 v2 (Debian 12: 2.13.10) ships Catch2WithMain, so no test TU compiles Catch's main.
+find_package(Catch2 REQUIRED)
+include(Catch)
+add_executable(acslam_tests
+  test_range_bearing.cpp
+  test_landmark_ekf.cpp
+  test_resampling.cpp
+  test_rawlog.cpp
+  test_options.cpp
+  test_slam.cpp
+)
+target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
+target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(acslam_tests PRIVATE
+  ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets")
+catch_discover_tests(acslam_tests EXTRA_ARGS --warn NoTests)

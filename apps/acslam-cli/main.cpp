@@ -6,4 +6,7 @@
 
 #include <iostream>
 
-int main(int argc, char** argv) { return acslam::cliMain(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv)
+{
+    return acslam::cliMain(argc, argv, std::cout, std::cerr);
+}

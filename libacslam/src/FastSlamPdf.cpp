@@ -27,7 +27,10 @@ struct FastSlamPdf::Association
     double logLik = -std::numeric_limits<double>::infinity();
 };
 
-FastSlamPdf::FastSlamPdf(size_t numParticles) { reset(numParticles); }
+FastSlamPdf::FastSlamPdf(size_t numParticles)
+{
+    reset(numParticles);
+}
 
 void FastSlamPdf::reset(size_t numParticles)
 {
@@ -44,7 +47,10 @@ std::vector<double> FastSlamPdf::logWeights() const
     return w;
 }
 
-const FastSlamParticle& FastSlamPdf::bestParticle() const { return getMostLikelyParticle()->d; }
+const FastSlamParticle& FastSlamPdf::bestParticle() const
+{
+    return getMostLikelyParticle()->d;
+}
 
 TPose2D FastSlamPdf::weightedMeanPose() const
 {
@@ -69,8 +75,8 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
         const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get());
         if (!obs) continue;
         const auto& sp = obs->sensorLocationOnRobot;
-        const TPose2D sensor =
-            options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()} : options.sensor_pose;
+        const TPose2D sensor = options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()}
+                                                               : options.sensor_pose;
         const double minRange = options.min_range >= 0 ? options.min_range : obs->minSensorDistance;
         const double maxRange = options.max_range > 0 ? options.max_range : obs->maxSensorDistance;
         const double fov = options.field_of_view > 0 ? options.field_of_view : obs->fieldOfView_yaw;
@@ -118,9 +124,7 @@ double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
     if (options.association_threshold_type == ThresholdType::LogLikelihood)
         return options.association_threshold;
     // The likelihood of a measurement at the gate under the sensor noise alone:
-    return gaussianLogLik2({options.association_threshold, 0.0},
-                           Matrix2::Identity())
-               .logLik -
+    return gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity()).logLik -
            0.5 * std::log(m.R.determinant());
 }
 
@@ -129,7 +133,8 @@ FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const
                                                 bool checkVisibility) const
 {
     Association best;
-    const auto evaluate = [&](size_t i, bool gate) {
+    const auto evaluate = [&](size_t i, bool gate)
+    {
         const Landmark& lm = p.landmarks[i];
         const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
         const Matrix2 Q = innovationCovariance(lm, pred, m.R);
@@ -150,8 +155,7 @@ FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const
     if (options.use_landmark_ids)
     {
         const auto it = m_idToIndex.find(m.id);
-        if (it != m_idToIndex.end() && it->second < p.landmarks.size())
-            evaluate(it->second, false);
+        if (it != m_idToIndex.end() && it->second < p.landmarks.size()) evaluate(it->second, false);
         return best;
     }
     for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
@@ -173,7 +177,8 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
             throw std::logic_error("known-association landmark tables diverged");
         (void)inserted;
     }
-    p.landmarks.push_back(initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1));
+    p.landmarks.push_back(
+        initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1));
 }
 
 namespace
@@ -281,8 +286,8 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     std::vector<size_t> indices;
     if (options.algorithm == Algorithm::ACSLAM)
     {
-        const size_t n = particleCountFromEss(ess, logW.size(), options.min_particles,
-                                              options.max_particles);
+        const size_t n =
+            particleCountFromEss(ess, logW.size(), options.min_particles, options.max_particles);
         indices = tournamentSelection(logW, n, options.tournament_size, m_rng);
     }
     else

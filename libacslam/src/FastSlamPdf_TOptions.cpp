@@ -38,15 +38,14 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     if (association_threshold_type == ThresholdType::Mahalanobis)
         requireKey(association_threshold > 0, s, "association_threshold", association_threshold,
                    "must be > 0 (a Mahalanobis distance)");
-    requireKey(visibility_margin_sigma >= 0, s, "visibility_margin_sigma",
-               visibility_margin_sigma, "must be >= 0");
+    requireKey(visibility_margin_sigma >= 0, s, "visibility_margin_sigma", visibility_margin_sigma,
+               "must be >= 0");
     requireKey(min_particles >= 1, s, "min_particles", min_particles, "must be >= 1");
     requireKey(max_particles >= min_particles, s, "max_particles", max_particles,
                "must be >= min_particles");
     requireKey(tournament_size >= 1, s, "tournament_size", tournament_size, "must be >= 1");
     requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
-    requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing),
-               "must be >= 0");
+    requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
     requireKey(max_range >= 0, s, "max_range", max_range, "must be >= 0");
     requireKey(field_of_view >= 0 && field_of_view <= 2 * M_PI, s, "field_of_view_deg",
                mrpt::RAD2DEG(field_of_view), "must be in [0, 360]");

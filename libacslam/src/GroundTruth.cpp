@@ -47,16 +47,19 @@ void forEachRow(const std::string& path, F onRow)
 std::vector<TPose2D> loadRobotPath(const std::string& path)
 {
     std::vector<TPose2D> out;
-    forEachRow(path, [&](const std::vector<double>& v, size_t lineNo) {
-        if (v.size() == 3)
-            out.push_back({v[0], v[1], v[2]});
-        else if (v.size() == 6)
-            out.push_back({v[0], v[1], v[3]});
-        else
-            throw std::runtime_error(path + ":" + std::to_string(lineNo) + ": expected 6 columns " +
-                                     "(x y z yaw pitch roll) or 3 (x y yaw), found " +
-                                     std::to_string(v.size()));
-    });
+    forEachRow(path,
+               [&](const std::vector<double>& v, size_t lineNo)
+               {
+                   if (v.size() == 3)
+                       out.push_back({v[0], v[1], v[2]});
+                   else if (v.size() == 6)
+                       out.push_back({v[0], v[1], v[3]});
+                   else
+                       throw std::runtime_error(path + ":" + std::to_string(lineNo) +
+                                                ": expected 6 columns " +
+                                                "(x y z yaw pitch roll) or 3 (x y yaw), found " +
+                                                std::to_string(v.size()));
+               });
     if (out.empty()) throw std::runtime_error(path + ": no ground-truth rows");
     return out;
 }
@@ -64,15 +67,17 @@ std::vector<TPose2D> loadRobotPath(const std::string& path)
 std::vector<TrueLandmark> loadLandmarks(const std::string& path)
 {
     std::vector<TrueLandmark> out;
-    forEachRow(path, [&](const std::vector<double>& v, size_t lineNo) {
-        if (v.size() != 2 && v.size() != 3 && v.size() != 7)
-            throw std::runtime_error(path + ":" + std::to_string(lineNo) +
-                                     ": expected 7 columns (x y z type 0 0 ID), 3 or 2");
-        TrueLandmark lm;
-        lm.position = {v[0], v[1]};
-        if (v.size() > 2) lm.id = static_cast<int32_t>(v.back());
-        out.push_back(lm);
-    });
+    forEachRow(path,
+               [&](const std::vector<double>& v, size_t lineNo)
+               {
+                   if (v.size() != 2 && v.size() != 3 && v.size() != 7)
+                       throw std::runtime_error(path + ":" + std::to_string(lineNo) +
+                                                ": expected 7 columns (x y z type 0 0 ID), 3 or 2");
+                   TrueLandmark lm;
+                   lm.position = {v[0], v[1]};
+                   if (v.size() > 2) lm.id = static_cast<int32_t>(v.back());
+                   out.push_back(lm);
+               });
     return out;
 }
 

@@ -40,17 +40,18 @@ void MotionModelOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase&
         readDouble(c, s, "motion_thrun_additional_std_xy", thrun_additional_std_xy);
     thrun_additional_std_phi =
         readDegrees(c, s, "motion_thrun_additional_std_phi_deg", thrun_additional_std_phi);
-    for (const auto& [key, v] :
-         {std::pair{"motion_gaussian_a1", gaussian_a1}, {"motion_gaussian_a2", gaussian_a2},
-          {"motion_gaussian_a3_deg", gaussian_a3}, {"motion_gaussian_a4", gaussian_a4},
-          {"motion_gaussian_min_std_xy", gaussian_min_std_xy},
-          {"motion_gaussian_min_std_phi_deg", gaussian_min_std_phi},
-          {"motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot},
-          {"motion_thrun_alpha2_rot_trans", thrun_alpha2_rot_trans},
-          {"motion_thrun_alpha3_trans_trans", thrun_alpha3_trans_trans},
-          {"motion_thrun_alpha4_trans_rot", thrun_alpha4_trans_rot},
-          {"motion_thrun_additional_std_xy", thrun_additional_std_xy},
-          {"motion_thrun_additional_std_phi_deg", thrun_additional_std_phi}})
+    for (const auto& [key, v] : {std::pair{"motion_gaussian_a1", gaussian_a1},
+                                 {"motion_gaussian_a2", gaussian_a2},
+                                 {"motion_gaussian_a3_deg", gaussian_a3},
+                                 {"motion_gaussian_a4", gaussian_a4},
+                                 {"motion_gaussian_min_std_xy", gaussian_min_std_xy},
+                                 {"motion_gaussian_min_std_phi_deg", gaussian_min_std_phi},
+                                 {"motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot},
+                                 {"motion_thrun_alpha2_rot_trans", thrun_alpha2_rot_trans},
+                                 {"motion_thrun_alpha3_trans_trans", thrun_alpha3_trans_trans},
+                                 {"motion_thrun_alpha4_trans_rot", thrun_alpha4_trans_rot},
+                                 {"motion_thrun_additional_std_xy", thrun_additional_std_xy},
+                                 {"motion_thrun_additional_std_phi_deg", thrun_additional_std_phi}})
         requireKey(v >= 0, s, key, v, "must be >= 0");
 }
 
@@ -66,7 +67,8 @@ void MotionModelOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeDegrees(c, s, "motion_gaussian_a3_deg", gaussian_a3,
                  "Gaussian: heading std per metre [deg/m]");
     writeKey(c, s, "motion_gaussian_a4", gaussian_a4, "Gaussian: heading std per radian [rad/rad]");
-    writeKey(c, s, "motion_gaussian_min_std_xy", gaussian_min_std_xy, "Gaussian: minimum XY std [m]");
+    writeKey(c, s, "motion_gaussian_min_std_xy", gaussian_min_std_xy,
+             "Gaussian: minimum XY std [m]");
     writeDegrees(c, s, "motion_gaussian_min_std_phi_deg", gaussian_min_std_phi,
                  "Gaussian: minimum heading std [deg]");
     writeKey(c, s, "motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot,
@@ -99,10 +101,10 @@ MotionModel::MotionModel(const CActionRobotMovement2D& action, const MotionModel
     : m_still(false)
 {
     const mrpt::poses::CPose2D& raw = action.rawOdometryIncrementReading;
-    const bool useThrun = opts.motion_model == MotionModelType::Thrun ||
-                          (opts.motion_model == MotionModelType::FromRawlog &&
-                           action.motionModelConfiguration.modelSelection ==
-                               CActionRobotMovement2D::mmThrun);
+    const bool useThrun =
+        opts.motion_model == MotionModelType::Thrun ||
+        (opts.motion_model == MotionModelType::FromRawlog &&
+         action.motionModelConfiguration.modelSelection == CActionRobotMovement2D::mmThrun);
     if (useThrun)
     {
         auto a1 = opts.thrun_alpha1_rot_rot, a2 = opts.thrun_alpha2_rot_trans;
@@ -130,8 +132,8 @@ MotionModel::MotionModel(const CActionRobotMovement2D& action, const MotionModel
         J << -m_trans * s, c, 0, m_trans * c, s, 0, 1, 0, 1;
         const Vector3 var(m_stdRot1 * m_stdRot1, m_stdTrans * m_stdTrans, m_stdRot2 * m_stdRot2);
         m_cov = J * var.asDiagonal() * J.transpose();
-        m_cov.diagonal() += Vector3(m_addStdXY * m_addStdXY, m_addStdXY * m_addStdXY,
-                                    m_addStdPhi * m_addStdPhi);
+        m_cov.diagonal() +=
+            Vector3(m_addStdXY * m_addStdXY, m_addStdXY * m_addStdXY, m_addStdPhi * m_addStdPhi);
     }
     else
     {

@@ -55,8 +55,7 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
         if (options.std_bearing <= 0) ekf.options.std_sensor_yaw = br->sensor_std_yaw;
         break;
     }
-    ekf.options.data_assoc_method =
-        options.use_jcbb ? mrpt::slam::assocJCBB : mrpt::slam::assocNN;
+    ekf.options.data_assoc_method = options.use_jcbb ? mrpt::slam::assocJCBB : mrpt::slam::assocNN;
 
     // Zero motion for steps without odometry:
     auto still = mrpt::obs::CActionCollection::Create();

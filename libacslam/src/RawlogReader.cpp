@@ -23,9 +23,12 @@ std::string toString(RawlogLayout layout)
 {
     switch (layout)
     {
-        case RawlogLayout::SensoryFrameFirst: return "SensoryFrameFirst";
-        case RawlogLayout::ActionFirst: return "ActionFirst";
-        case RawlogLayout::ObservationOnly: return "ObservationOnly";
+        case RawlogLayout::SensoryFrameFirst:
+            return "SensoryFrameFirst";
+        case RawlogLayout::ActionFirst:
+            return "ActionFirst";
+        case RawlogLayout::ObservationOnly:
+            return "ObservationOnly";
     }
     return "?";
 }
@@ -57,16 +60,18 @@ size_t checkBearingRange(const CObservationBearingRange& obs, const EntryError& 
     return obs.sensedData.size();
 }
 
-void checkAction(const CActionCollection& acts, const EntryError& fail)
+/** Validates the odometry of an action; false if it has none. */
+bool checkAction(const CActionCollection& acts, const EntryError& fail)
 {
-    const auto odo = acts.getBestMovementEstimation();
-    if (!odo) return;
+    const auto odo = acts.getActionByClass<CActionRobotMovement2D>();
+    if (!odo) return false;
     if (!odo->poseChange) fail("odometry action without a pose change");
     const auto m = odo->poseChange->getMeanVal();
     const auto& r = odo->rawOdometryIncrementReading;
     if (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.phi()) ||
         !std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.phi()))
         fail("odometry increment is not finite");
+    return true;
 }
 
 /** The bearing-range observation of a frame, for its timestamp; null if none. */
@@ -86,7 +91,8 @@ Rawlog readRawlog(const std::string& path)
     Rawlog log;
     log.path = path;
     std::optional<RawlogLayout> layout;
-    const auto setLayout = [&](RawlogLayout l, const EntryError& fail) {
+    const auto setLayout = [&](RawlogLayout l, const EntryError& fail)
+    {
         if (!layout) layout = l;
         const bool obsOnly = *layout == RawlogLayout::ObservationOnly;
         if (obsOnly != (l == RawlogLayout::ObservationOnly))
@@ -132,8 +138,9 @@ Rawlog readRawlog(const std::string& path)
             step.action = std::move(pendingAction);
             step.frame = sf;
             const auto br = bearingRangeOf(*sf);
-            step.timestamp = br ? br->timestamp : (sf->size() ? (*sf->begin())->timestamp
-                                                              : mrpt::Clock::time_point{});
+            step.timestamp =
+                br ? br->timestamp
+                   : (sf->size() ? (*sf->begin())->timestamp : mrpt::Clock::time_point{});
             step.entry = entry;
             log.measurements += n;
             log.steps.push_back(std::move(step));
@@ -143,8 +150,7 @@ Rawlog readRawlog(const std::string& path)
         {
             setLayout(layout.value_or(RawlogLayout::ActionFirst), fail);
             if (pendingAction) fail("two actions without a sensory frame between them");
-            checkAction(*acts, fail);
-            if (acts->getBestMovementEstimation()) sawOdometry = true;
+            if (checkAction(*acts, fail)) sawOdometry = true;
             pendingAction = acts;
         }
         else if (auto o = std::dynamic_pointer_cast<CObservation>(obj))
@@ -195,8 +201,9 @@ Rawlog readRawlog(const std::string& path)
                                  ": no odometry (CActionRobotMovement2D or CObservationOdometry)");
     if (log.measurements == 0)
         throw std::runtime_error(
-            path + ": no CObservationBearingRange measurements: acslam needs range-bearing "
-                   "landmark observations");
+            path +
+            ": no CObservationBearingRange measurements: acslam needs range-bearing "
+            "landmark observations");
     return log;
 }
 

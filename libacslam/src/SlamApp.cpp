@@ -82,15 +82,14 @@ void SlamApp::initialize(int argc, const char* const* argv)
     }
     command = argv[1];
     if (command != "run")
-        throw std::invalid_argument("unknown command '" + command +
-                                    "' (try acslam-cli --help)");
+        throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
 
     TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
     ThrowingOutput output;
     cmd.setOutput(&output);
     TCLAP::ValueArg<std::string> ini("", "ini", "INI file (MRPT dialect)", false, "", "FILE", cmd);
-    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)",
-                                        false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
+                                        "", "FILE", cmd);
     TCLAP::ValueArg<std::string> gt("", "ground-truth",
                                     "robot-path ground truth (overrides [SLAM_App] ground_truth)",
                                     false, "", "FILE", cmd);

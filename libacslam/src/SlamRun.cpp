@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -97,20 +98,33 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
 void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
 {
     using namespace detail;
-    writeKey(c, s, "rawlog", rawlog, "input rawlog (relative paths: to this INI's folder)");
-    writeKey(c, s, "ground_truth", ground_truth,
-             "robot path, one row per step, MRPT format x y z yaw pitch roll (optional)");
+    // MRPT's parser reads "key = // comment" as the value "// comment": no comment on empty
+    // values (the keys are documented in the README).
+    const auto writePath = [&](const char* key, const std::string& v, const char* comment)
+    {
+        if (v.empty())
+            c.write(s, key, v);
+        else
+            writeKey(c, s, key, v, comment);
+    };
+    writePath("rawlog", rawlog, "input rawlog (relative paths: to this INI's folder)");
+    writePath("ground_truth", ground_truth,
+              "robot path, one row per step, MRPT format x y z yaw pitch roll (optional)");
     writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
     writeKey(c, s, "estimate", estimate,
              "BestParticle (heaviest particle, as the paper) | WeightedMean");
 }
 
+SlamConfig::SlamConfig()
+{
+    pf.adaptiveSampleSize = true;
+    pf.sampleSize = 20;
+    pf.resamplingMethod = CParticleFilter::prSystematic;
+}
+
 SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const std::string& baseDir)
 {
     SlamConfig cfg;
-    cfg.pf.adaptiveSampleSize = true;
-    cfg.pf.sampleSize = 20;
-    cfg.pf.resamplingMethod = CParticleFilter::prSystematic;
     mrpt::config::CConfigFileMemory saved;
     cfg.saveToIni(saved);
     mrpt::config::CConfigFileMemory reparsed(saved.getContent());
@@ -217,8 +231,8 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
         }
         catch (const std::exception& e)
         {
-            throw std::runtime_error(rawlog.path + ": entry " + std::to_string(step.entry) +
-                                     ": " + detail::innermostMessage(e));
+            throw std::runtime_error(rawlog.path + ": entry " + std::to_string(step.entry) + ": " +
+                                     detail::innermostMessage(e));
         }
         StepRecord rec;
         rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
@@ -237,7 +251,8 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
             sumE += *rec.position_error_m;
             sumE2 += mrpt::square(*rec.position_error_m);
             sumYaw2 += mrpt::square(*rec.yaw_error_rad);
-            sumOdo2 += mrpt::square(std::hypot(r.odometryPath[k].x - g.x, r.odometryPath[k].y - g.y));
+            sumOdo2 +=
+                mrpt::square(std::hypot(r.odometryPath[k].x - g.x, r.odometryPath[k].y - g.y));
             r.max_position_error_m = std::max(r.max_position_error_m, *rec.position_error_m);
         }
         r.filter_cpu_s += rec.cpu_s;
@@ -313,15 +328,19 @@ std::string metricsJson(const SlamResult& r)
     };
     std::string out = "{\n";
     for (size_t i = 0; i < kv.size(); i++)
-        out += "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
+        out +=
+            "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
     return out + "}\n";
 }
 
 void writeRunOutputs(const SlamResult& r, const std::string& dir)
 {
-    if (!mrpt::system::directoryExists(dir) && !mrpt::system::createDirectory(dir))
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir))
         throw std::runtime_error(dir + ": cannot create output directory");
-    const auto open = [&](const std::string& name) {
+    const auto open = [&](const std::string& name)
+    {
         std::ofstream f(dir + "/" + name);
         if (!f) throw std::runtime_error(dir + "/" + name + ": cannot write");
         return f;

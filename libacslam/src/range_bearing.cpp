@@ -47,8 +47,7 @@ SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor)
 }
 }  // namespace
 
-RangeBearingPrediction predictMeasurement(const TPose2D& x, const TPose2D& sensor,
-                                          const Vector2& m)
+RangeBearingPrediction predictMeasurement(const TPose2D& x, const TPose2D& sensor, const Vector2& m)
 {
     const SensorInWorld sw = sensorInWorld(x, sensor);
     const double dx = m[0] - sw.px, dy = m[1] - sw.py;

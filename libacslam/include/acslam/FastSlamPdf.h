@@ -104,13 +104,13 @@ public:
         unsigned tournament_size = 2;  //!< k: particles drawn per tournament
 
         // Sensor model overrides (0 or negative: take the value of each observation)
-        double std_range = 0;       //!< range noise, 1-sigma [m]
-        double std_bearing = 0;     //!< bearing noise, 1-sigma [rad]; INI key in degrees
-        double min_range = -1;      //!< [m]
-        double max_range = 0;       //!< [m]
-        double field_of_view = 0;   //!< total angle [rad]; INI key in degrees
-        bool sensor_pose_from_rawlog = true;    //!< false: use sensor_x/y/yaw below
-        TPose2D sensor_pose{0, 0, 0};           //!< [m, m, rad]; INI yaw in degrees
+        double std_range = 0;                 //!< range noise, 1-sigma [m]
+        double std_bearing = 0;               //!< bearing noise, 1-sigma [rad]; INI key in degrees
+        double min_range = -1;                //!< [m]
+        double max_range = 0;                 //!< [m]
+        double field_of_view = 0;             //!< total angle [rad]; INI key in degrees
+        bool sensor_pose_from_rawlog = true;  //!< false: use sensor_x/y/yaw below
+        TPose2D sensor_pose{0, 0, 0};         //!< [m, m, rad]; INI yaw in degrees
 
         MotionModelOptions motion;
     };
@@ -148,10 +148,10 @@ public:
     /** One measurement, with the sensor model that produced it. */
     struct Measurement
     {
-        Vector2 z;          //!< (range [m], bearing [rad])
-        Matrix2 R;          //!< noise covariance
-        int32_t id;         //!< landmarkID from the observation (-1 unknown)
-        TPose2D sensor;     //!< sensor pose on the robot
+        Vector2 z;                           //!< (range [m], bearing [rad])
+        Matrix2 R;                           //!< noise covariance
+        int32_t id;                          //!< landmarkID from the observation (-1 unknown)
+        TPose2D sensor;                      //!< sensor pose on the robot
         double minRange, maxRange, halfFov;  //!< [m, m, rad]; maxRange <= 0: unlimited
     };
     /** The measurements of a sensory frame under the current options (overrides applied). */

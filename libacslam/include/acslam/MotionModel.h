@@ -33,18 +33,18 @@ struct MotionModelOptions : public mrpt::config::CLoadableOptions
 
     MotionModelType motion_model = MotionModelType::FromRawlog;
     // Gaussian model (MRPT's CActionRobotMovement2D::TMotionModelOptions::gaussianModel).
-    double gaussian_a1 = 0.01;               //!< std of XY per metre travelled [m/m]
-    double gaussian_a2 = mrpt::RAD2DEG(0.001);  //!< std of XY per radian turned [m/rad]
-    double gaussian_a3 = mrpt::DEG2RAD(1.0);  //!< std of phi per metre travelled [rad/m]
-    double gaussian_a4 = 0.05;               //!< std of phi per radian turned [rad/rad]
-    double gaussian_min_std_xy = 0.01;       //!< [m]
+    double gaussian_a1 = 0.01;                         //!< std of XY per metre travelled [m/m]
+    double gaussian_a2 = mrpt::RAD2DEG(0.001);         //!< std of XY per radian turned [m/rad]
+    double gaussian_a3 = mrpt::DEG2RAD(1.0);           //!< std of phi per metre travelled [rad/m]
+    double gaussian_a4 = 0.05;                         //!< std of phi per radian turned [rad/rad]
+    double gaussian_min_std_xy = 0.01;                 //!< [m]
     double gaussian_min_std_phi = mrpt::DEG2RAD(0.2);  //!< [rad]; INI key in degrees
     // Thrun's model, as standard deviations that grow linearly with the motion.
-    double thrun_alpha1_rot_rot = 0.05;                 //!< [rad/rad]
-    double thrun_alpha2_rot_trans = mrpt::DEG2RAD(4.0);  //!< [rad/m]
-    double thrun_alpha3_trans_trans = 0.01;             //!< [m/m]
+    double thrun_alpha1_rot_rot = 0.05;                     //!< [rad/rad]
+    double thrun_alpha2_rot_trans = mrpt::DEG2RAD(4.0);     //!< [rad/m]
+    double thrun_alpha3_trans_trans = 0.01;                 //!< [m/m]
     double thrun_alpha4_trans_rot = mrpt::RAD2DEG(0.0001);  //!< [m/rad]
-    double thrun_additional_std_xy = 0.001;             //!< [m]
+    double thrun_additional_std_xy = 0.001;                 //!< [m]
     double thrun_additional_std_phi = mrpt::DEG2RAD(0.05);  //!< [rad]; INI key in degrees
 };
 

@@ -26,11 +26,11 @@ public:
     /** Runs the parsed command, printing a summary to `out`; throws on error. */
     void run(std::ostream& out);
 
-    std::string command;                  //!< run | help
+    std::string command;                     //!< run | help
     mrpt::config::CConfigFileMemory params;  //!< the INI (with overrides)
-    std::string iniDir = ".";             //!< base for the INI's relative paths
-    std::string outDir;                   //!< --out
-    bool dumpDefaults = false;            //!< --dump-defaults
+    std::string iniDir = ".";                //!< base for the INI's relative paths
+    std::string outDir;                      //!< --out
+    bool dumpDefaults = false;               //!< --dump-defaults
 
     /** The top-level usage text. */
     static std::string usage();

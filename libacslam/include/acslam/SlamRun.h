@@ -39,6 +39,9 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
 /** Everything one run was configured with. */
 struct SlamConfig
 {
+    /** Defaults: 20 particles, systematic resampling, adaptiveSampleSize = true. */
+    SlamConfig();
+
     SlamRunOptions run;
     mrpt::bayes::CParticleFilter::TParticleFilterOptions pf;
     FastSlamPdf::TOptions slam;
@@ -54,12 +57,12 @@ struct SlamConfig
 /** What one step of a run reports. */
 struct StepRecord
 {
-    double time = 0;         //!< timestamp [s], or the step index when the rawlog has none
-    TPose2D pose;            //!< estimate (see PoseEstimate)
-    size_t particles = 0;    //!< particle count during the step
-    double ess = 0;          //!< effective sample size after weighting (eq. 9)
-    size_t landmarks = 0;    //!< landmarks in the best particle
-    double cpu_s = 0;        //!< filter CPU time of the step [s]
+    double time = 0;       //!< timestamp [s], or the step index when the rawlog has none
+    TPose2D pose;          //!< estimate (see PoseEstimate)
+    size_t particles = 0;  //!< particle count during the step
+    double ess = 0;        //!< effective sample size after weighting (eq. 9)
+    size_t landmarks = 0;  //!< landmarks in the best particle
+    double cpu_s = 0;      //!< filter CPU time of the step [s]
     std::optional<double> position_error_m;  //!< vs ground truth
     std::optional<double> yaw_error_rad;
 };
@@ -70,8 +73,8 @@ struct SlamResult
     SlamConfig config;
     std::string layout;
     std::vector<StepRecord> steps;
-    std::vector<Landmark> landmarks;  //!< best particle's map after the last step
-    std::vector<TPose2D> groundTruth;  //!< relative to its first pose; empty if none given
+    std::vector<Landmark> landmarks;    //!< best particle's map after the last step
+    std::vector<TPose2D> groundTruth;   //!< relative to its first pose; empty if none given
     std::vector<TPose2D> odometryPath;  //!< dead reckoning from the odometry means
 
     // Metrics (NaN where ground truth is missing)

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace acslam::detail
 {
@@ -24,7 +25,14 @@ void requireKey(bool ok, const std::string& section, const std::string& key, con
 {
     if (ok) return;
     std::ostringstream o;
-    o << "INI [" << section << "] " << key << " = " << value << ": " << why;
+    o << "INI [" << section << "] " << key << " = ";
+    if constexpr (std::is_same_v<T, bool>)
+        o << (value ? "true" : "false");
+    else if constexpr (std::is_enum_v<T>)
+        o << mrpt::typemeta::TEnumType<T>::value2name(value);
+    else
+        o << value;
+    o << ": " << why;
     throw std::invalid_argument(o.str());
 }
 

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file test_common.h
+ * @brief Shared helpers of the Catch2 tests.
+ */
+#pragma once
+
+#if __has_include(<catch2/catch_test_macros.hpp>)  // Catch2 v3
+#include <catch2/catch_test_macros.hpp>
+#include <catch2/matchers/catch_matchers_floating_point.hpp>
+#else
+#include <catch2/catch.hpp>  // Catch2 v2 (Debian 12)
+#endif
+
+#include <mrpt/system/filesystem.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace acslam::test
+{
+/** MRPT's kf-slam demo, from package mrpt-common. */
+inline const std::string kDemoRawlog = std::string(ACSLAM_MRPT_DATASETS) + "/kf-slam_demo.rawlog";
+inline const std::string kDemoGroundTruth =
+    std::string(ACSLAM_MRPT_DATASETS) + "/kf-slam_demo_ground_truth_robot_path.txt";
+
+/** Fails loudly (Catch2 v2 has no SKIP) when the demo dataset is not installed. */
+inline void requireDemoDataset()
+{
+    INFO("needs " << kDemoRawlog << " (apt-get install mrpt-common)");
+    REQUIRE(mrpt::system::fileExists(kDemoRawlog));
+}
+
+/** A fresh temporary directory for one test case. */
+inline std::string tempDir(const std::string& name)
+{
+    const std::string d = mrpt::system::getTempFileName() + "_" + name;
+    mrpt::system::createDirectory(d);
+    return d;
+}
+
+/** True if `haystack` contains `needle`. */
+inline bool contains(const std::string& haystack, const std::string& needle)
+{
+    return haystack.find(needle) != std::string::npos;
+}
+}  // namespace acslam::test

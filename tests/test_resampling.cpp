@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file test_resampling.cpp
+ * @brief ESS (eq. 9-10), the ESS-to-count rule, tournament selection and resampling to a new
+ * particle count through FastSlamPdf.
+ */
+#include <acslam/FastSlamPdf.h>
+#include <acslam/Resampling.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_common.h"
+
+using namespace acslam;
+using mrpt::bayes::CParticleFilter;
+
+TEST_CASE("ESS of known weight vectors", "[resampling]")
+{
+    CHECK(effectiveSampleSize(std::vector<double>(17, -3.0)) == Approx(17.0));
+    std::vector<double> one(10, -std::numeric_limits<double>::infinity());
+    one[4] = 0;
+    CHECK(effectiveSampleSize(one) == Approx(1.0));
+    // Two equal weights among four: ESS = 1 / sum w^2 = 2.
+    CHECK(effectiveSampleSize({0.0, 0.0, -1e9, -1e9}) == Approx(2.0));
+    // Offsets in log space do not matter, nor does underflow of exp(log_w).
+    CHECK(effectiveSampleSize({-2000.0, -2000.0 + std::log(3.0)}) ==
+          Approx(1.0 / (0.0625 + 0.5625)));
+    CHECK(effectiveSampleSize({}) == 0);
+}
+
+TEST_CASE("ESS-to-count rule: bounds, ends and monotonicity", "[resampling]")
+{
+    const size_t M = 16, lo = 10, hi = 20;
+    CHECK(particleCountFromEss(M, M, lo, hi) == lo);  // equal weights: fewest
+    CHECK(particleCountFromEss(1, M, lo, hi) == hi);  // degenerate: most
+    size_t prev = hi;
+    for (double ess = 1; ess <= M; ess += 0.25)
+    {
+        const size_t n = particleCountFromEss(ess, M, lo, hi);
+        CHECK(n >= lo);
+        CHECK(n <= hi);
+        CHECK(n <= prev);
+        prev = n;
+    }
+    CHECK(particleCountFromEss(0.1, M, lo, hi) == hi);  // out-of-range ESS is clamped
+    CHECK(particleCountFromEss(1e6, M, lo, hi) == lo);
+}
+
+TEST_CASE("tournament with k = M: the heaviest always wins", "[resampling]")
+{
+    mrpt::random::CRandomGenerator rng(3);
+    const std::vector<double> logW{-5, -1, -7, -0.5, -2, -3};
+    for (size_t count : {1u, 6u, 13u})
+    {
+        const auto idx = tournamentSelection(logW, count, logW.size(), rng);
+        REQUIRE(idx.size() == count);
+        for (size_t i : idx) CHECK(i == 3);
+    }
+}
+
+TEST_CASE("tournament with k = 2: win frequency is 2 r / (M (M - 1)) by rank", "[resampling]")
+{
+    mrpt::random::CRandomGenerator rng(11);
+    const size_t M = 8, N = 80000;
+    std::vector<double> logW(M);
+    for (size_t i = 0; i < M; i++) logW[i] = -double((i * 5) % M);  // distinct, shuffled ranks
+    const auto idx = tournamentSelection(logW, N, 2, rng);
+    std::vector<double> wins(M, 0);
+    for (size_t i : idx) wins[i]++;
+    for (size_t i = 0; i < M; i++)
+    {
+        // rank r = number of particles lighter than i
+        size_t r = 0;
+        for (size_t j = 0; j < M; j++) r += logW[j] < logW[i];
+        const double p = 2.0 * r / (M * (M - 1.0));
+        const double sigma = std::sqrt(N * p * (1 - p));
+        INFO("particle " << i << " rank " << r);
+        CHECK(std::abs(wins[i] - N * p) <= 4 * sigma + 1e-9);
+    }
+    CHECK(wins[3] == 0);  // the lightest (log_w = -7) never wins a tournament of two
+}
+
+TEST_CASE("systematic resampling: counts are floor/ceil of N w", "[resampling]")
+{
+    mrpt::random::CRandomGenerator rng(42);
+    const size_t M = 50;
+    std::vector<double> logW(M), w(M);
+    for (size_t i = 0; i < M; i++) w[i] = (i + 1) / (M * (M + 1) / 2.0), logW[i] = std::log(w[i]);
+    for (size_t count : {M, size_t(20), size_t(200)})
+    {
+        const auto idx = proportionalResampling(CParticleFilter::prSystematic, logW, count, rng);
+        REQUIRE(idx.size() == count);
+        std::vector<double> n(M, 0);
+        for (size_t i : idx) n.at(i)++;
+        for (size_t i = 0; i < M; i++) CHECK(std::abs(n[i] - count * w[i]) < 1.0 + 1e-9);
+    }
+    CHECK_THROWS(proportionalResampling(CParticleFilter::prResidual, logW, M, rng));
+}
+
+namespace
+{
+/** A PDF whose particles carry their index in pose.x, with the given log-weights. */
+FastSlamPdf makePdf(Algorithm a, const std::vector<double>& logW)
+{
+    FastSlamPdf pdf(logW.size());
+    pdf.options.algorithm = a;
+    for (size_t i = 0; i < logW.size(); i++)
+    {
+        pdf.m_particles[i].log_w = logW[i];
+        pdf.m_particles[i].d.pose.x = static_cast<double>(i);
+    }
+    return pdf;
+}
+}  // namespace
+
+TEST_CASE("ACSLAM resampling: new count from the ESS rule, weights reset", "[resampling]")
+{
+    CParticleFilter::TParticleFilterOptions pf;
+    pf.adaptiveSampleSize = true;
+    SECTION("equal weights shrink to min_particles")
+    {
+        FastSlamPdf pdf = makePdf(Algorithm::ACSLAM, std::vector<double>(16, -4.0));
+        pdf.resample(pf);
+        CHECK(pdf.particlesCount() == pdf.options.min_particles);
+        for (const auto& p : pdf.m_particles) CHECK(p.log_w == 0);
+    }
+    SECTION("one heavy particle grows to max_particles, all copies of it")
+    {
+        std::vector<double> logW(12, -1e6);
+        logW[5] = 0;
+        FastSlamPdf pdf = makePdf(Algorithm::ACSLAM, logW);
+        pdf.options.tournament_size = 12;
+        pdf.resample(pf);
+        CHECK(pdf.particlesCount() == pdf.options.max_particles);
+        for (const auto& p : pdf.m_particles)
+        {
+            CHECK(p.log_w == 0);
+            CHECK(p.d.pose.x == 5);
+        }
+        CHECK(effectiveSampleSize(pdf.logWeights()) == Approx(pdf.options.max_particles));
+    }
+}
+
+TEST_CASE("fixed-count resampling: only when ESS < BETA M, weights reset", "[resampling]")
+{
+    CParticleFilter::TParticleFilterOptions pf;
+    pf.adaptiveSampleSize = true;
+    pf.BETA = 0.5;
+    pf.resamplingMethod = CParticleFilter::prSystematic;
+    for (Algorithm a : {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM})
+    {
+        // ESS = 2 of 4: not below 0.5 * 4, no resampling.
+        FastSlamPdf keep = makePdf(a, {0.0, 0.0, -1e9, -1e9});
+        keep.resample(pf);
+        CHECK(keep.particlesCount() == 4);
+        CHECK(keep.m_particles[2].log_w == -1e9);
+        // ESS = 1 of 4: resampled, four copies of particle 1.
+        FastSlamPdf degenerate = makePdf(a, {-1e9, 0.0, -1e9, -1e9});
+        degenerate.resample(pf);
+        REQUIRE(degenerate.particlesCount() == 4);
+        for (const auto& p : degenerate.m_particles)
+        {
+            CHECK(p.log_w == 0);
+            CHECK(p.d.pose.x == 1);
+        }
+    }
+}

@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file test_slam.cpp
+ * @brief End to end on MRPT's kf-slam demo against MRPT's EKF-SLAM run in-process, known
+ * association, determinism, and acslam-cli's outputs and errors.
+ */
+#include <acslam/GroundTruth.h>
+#include <acslam/MrptBaselines.h>
+#include <acslam/SlamApp.h>
+#include <acslam/SlamRun.h>
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "rawlog_fixtures.h"
+#include "test_common.h"
+
+using namespace acslam;
+using namespace acslam::test;
+
+namespace
+{
+SlamConfig demoConfig(Algorithm a, uint32_t seed)
+{
+    SlamConfig c = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(
+        "[SLAM_App]\nrawlog=" + kDemoRawlog + "\nground_truth=" + kDemoGroundTruth + "\n"));
+    c.slam.algorithm = a;
+    c.run.random_seed = seed;
+    return c;
+}
+
+double rmse(const std::vector<TPose2D>& est, const std::vector<TPose2D>& gt)
+{
+    double s = 0;
+    for (size_t k = 0; k < gt.size(); k++)
+        s += std::pow(est[k].x - gt[k].x, 2) + std::pow(est[k].y - gt[k].y, 2);
+    return std::sqrt(s / gt.size());
+}
+
+/** Runs acslam-cli in-process; returns its exit code, stderr in `err`. */
+int cli(const std::vector<std::string>& args, std::string& err)
+{
+    std::vector<const char*> argv{"acslam-cli"};
+    for (const auto& a : args) argv.push_back(a.c_str());
+    std::ostringstream out, e;
+    const int rc = cliMain(static_cast<int>(argv.size()), argv.data(), out, e);
+    err = e.str();
+    return rc;
+}
+
+std::string slurp(const std::string& path)
+{
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+}  // namespace
+
+TEST_CASE("kf-slam_demo: ACSLAM and CESLAM without IDs stay near MRPT's EKF-SLAM", "[slam]")
+{
+    requireDemoDataset();
+    const Rawlog log = readRawlog(kDemoRawlog);
+    const auto gt = relativeToFirst(loadRobotPath(kDemoGroundTruth));
+    const double ekf = rmse(runMrptEkfSlam(log).path, gt);  // with IDs, as MRPT's demo runs
+    const double odometry = rmse(odometryPath(log), gt);
+    INFO("EKF-SLAM RMSE " << ekf << " m, odometry " << odometry << " m");
+    CHECK(ekf < 0.01);
+    CHECK(odometry == Approx(0.68).margin(0.01));
+    // Stated factors: the mean over seeds 1..5 within 10x the EKF's RMSE (0.0049 m here, IDs
+    // known), every seed below a fifth of odometry's. Measured (README): ACSLAM 0.032 m mean,
+    // 0.083 m worst; CESLAM 0.013 m mean.
+    for (Algorithm a : {Algorithm::ACSLAM, Algorithm::CESLAM})
+    {
+        double sum = 0;
+        const int seeds = 5;
+        for (int seed = 1; seed <= seeds; seed++)
+        {
+            const SlamResult r = runSlam(demoConfig(a, seed), log, gt);
+            INFO("algorithm " << int(a) << " seed " << seed << " RMSE " << r.position_rmse_m);
+            CHECK(r.position_rmse_m < 0.2 * odometry);
+            sum += r.position_rmse_m;
+        }
+        INFO("algorithm " << int(a) << " mean RMSE " << sum / seeds);
+        CHECK(sum / seeds < 10 * ekf);
+    }
+}
+
+TEST_CASE("kf-slam_demo: known association recovers exactly the 70 landmarks", "[slam]")
+{
+    requireDemoDataset();
+    for (Algorithm a : {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::ACSLAM})
+    {
+        SlamConfig c = demoConfig(a, 3);
+        c.slam.use_landmark_ids = true;
+        const SlamResult r = runSlam(c);
+        INFO("algorithm " << int(a) << " RMSE " << r.position_rmse_m);
+        CHECK(r.landmarks.size() == 70);
+        CHECK(r.position_rmse_m < 0.05);
+    }
+}
+
+TEST_CASE("same seed gives the same trajectory, another seed another", "[slam]")
+{
+    requireDemoDataset();
+    const Rawlog log = readRawlog(kDemoRawlog);
+    for (Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        const auto r1 = runSlam(demoConfig(a, 5), log, {});
+        const auto r2 = runSlam(demoConfig(a, 5), log, {});
+        const auto r3 = runSlam(demoConfig(a, 6), log, {});
+        bool same = true, differ = false;
+        for (size_t k = 0; k < r1.steps.size(); k++)
+        {
+            same &= r1.steps[k].pose.x == r2.steps[k].pose.x &&
+                    r1.steps[k].pose.phi == r2.steps[k].pose.phi;
+            differ |= r1.steps[k].pose.x != r3.steps[k].pose.x;
+        }
+        CHECK(same);
+        CHECK(differ);
+        CHECK(std::isnan(r1.position_rmse_m));  // no ground truth given
+    }
+}
+
+TEST_CASE("acslam-cli run writes every output", "[cli]")
+{
+    requireDemoDataset();
+    const std::string dir = tempDir("cli_run");
+    std::string err;
+    REQUIRE(cli({"run", "--ini", std::string(ACSLAM_SOURCE_DIR) + "/ini/ACSLAM-kf-slam-demo.ini",
+                 "--out", dir + "/out", "--seed", "2"},
+                err) == 0);
+    const std::string metrics = slurp(dir + "/out/metrics.json");
+    for (const char* key : {"\"algorithm\": \"ACSLAM\"", "\"seed\": 2", "\"steps\": 250",
+                            "\"position_rmse_m\"", "\"final_position_error_m\"", "\"yaw_rmse_deg\"",
+                            "\"landmarks_estimated\"", "\"mean_particles\"", "\"filter_cpu_s\""})
+        CHECK(contains(metrics, key));
+    std::ifstream tum(dir + "/out/trajectory.tum");
+    std::string line;
+    size_t rows = 0;
+    while (std::getline(tum, line))
+        if (!line.empty() && line[0] != '#')
+        {
+            std::istringstream ss(line);
+            double v[8];
+            for (double& x : v) ss >> x;
+            CHECK(ss);
+            CHECK(v[3] == 0);
+            CHECK(v[6] * v[6] + v[7] * v[7] == Approx(1.0));  // unit quaternion about z
+            rows++;
+        }
+    CHECK(rows == 250);
+    CHECK(std::count(std::istreambuf_iterator<char>(std::ifstream(dir + "/out/steps.csv").rdbuf()),
+                     {}, '\n') == 251);
+    CHECK(contains(slurp(dir + "/out/landmarks.txt"), "% x y cov_xx cov_xy cov_yy"));
+}
+
+TEST_CASE("acslam-cli: bad input is a one-line error and exit code 1", "[cli][bad-input]")
+{
+    const std::string dir = tempDir("cli_bad");
+    const std::string ini = dir + "/run.ini";
+    std::ofstream(ini) << "[SLAM_App]\nrawlog = missing.rawlog\n";
+    std::string err;
+
+    CHECK(cli({"run", "--ini", dir + "/absent.ini", "--out", dir}, err) == 1);
+    CHECK(contains(err, "absent.ini: no such file"));
+
+    CHECK(cli({"run", "--ini", ini, "--out", dir}, err) == 1);
+    CHECK(contains(err, dir + "/missing.rawlog: no such file"));
+
+    CHECK(cli({"run", "--ini", ini, "--algorithm", "EKF", "--out", dir}, err) == 1);
+    CHECK(contains(err, "[FastSLAM] algorithm = EKF: unknown value"));
+
+    CHECK(cli({"frobnicate"}, err) == 1);
+    CHECK(contains(err, "unknown command 'frobnicate'"));
+
+    CHECK(cli({"run", "--ini", ini}, err) == 1);
+    CHECK(contains(err, "--out DIR is required"));
+
+    // A NaN range inside an otherwise good rawlog.
+    const auto act = odometry(0.1, 0, 0);
+    const auto good = bearingRange({{2.0f, 0.1f}});
+    const auto nan = bearingRange({{std::numeric_limits<float>::quiet_NaN(), 0.1f}});
+    writeRawlog(dir + "/nan.rawlog", {act, frameOf(good), act, frameOf(nan)});
+    CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/nan.rawlog", "--out", dir}, err) == 1);
+    CHECK(contains(err, "nan.rawlog: entry 3: measurement 0 has range nan"));
+
+    // Ground truth with a row count that does not match the steps.
+    std::ofstream(dir + "/gt.txt") << "0 0 0 0 0 0\n";
+    writeRawlog(dir + "/two.rawlog", {act, frameOf(good), act, frameOf(good)});
+    CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/two.rawlog", "--ground-truth",
+               dir + "/gt.txt", "--out", dir},
+              err) == 1);
+    CHECK(contains(err, "gt.txt: 1 ground-truth rows but"));
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+
+    // A sensor without noise figures, and none given in the INI.
+    auto silent = bearingRange({{2.0f, 0.1f}});
+    silent->sensor_std_range = 0;
+    writeRawlog(dir + "/silent.rawlog", {act, frameOf(silent)});
+    CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/silent.rawlog", "--out", dir}, err) == 1);
+    CHECK(contains(err, "silent.rawlog: entry 1: bearing-range observation without range"));
+}
+
+TEST_CASE("acslam-cli run --dump-defaults is a loadable INI", "[cli]")
+{
+    std::vector<const char*> argv{"acslam-cli", "run", "--dump-defaults"};
+    std::ostringstream out, err;
+    REQUIRE(cliMain(3, argv.data(), out, err) == 0);
+    const SlamConfig c = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(out.str()));
+    CHECK(c.slam.algorithm == Algorithm::ACSLAM);
+    CHECK(c.slam.min_particles == 10);
+    CHECK(c.slam.max_particles == 20);
+    CHECK(contains(out.str(), "association_threshold"));
+}
