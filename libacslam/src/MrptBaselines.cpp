@@ -8,19 +8,12 @@
 #include <mrpt/poses/CPosePDFGaussian.h>
 #include <mrpt/slam/CRangeBearingKFSLAM2D.h>
 
-#include <ctime>
+#include "detail/cpu_time.h"
 
 namespace acslam
 {
 namespace
 {
-double cpuNow()
-{
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /** A copy of `sf` whose bearing-range observations carry landmarkID = -1. */
 mrpt::obs::CSensoryFrame::Ptr withoutIds(const mrpt::obs::CSensoryFrame& sf)
 {
@@ -73,9 +66,9 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
     {
         auto action = s.action ? s.action : still;
         auto frame = options.hide_landmark_ids ? withoutIds(*s.frame) : s.frame;
-        const double t0 = cpuNow();
+        const double t0 = detail::threadCpuSeconds();
         ekf.processActionObservation(action, frame);
-        run.filter_cpu_s += cpuNow() - t0;
+        run.filter_cpu_s += detail::threadCpuSeconds() - t0;
         mrpt::poses::CPosePDFGaussian pose;
         ekf.getCurrentRobotPose(pose);
         run.path.push_back({pose.mean.x(), pose.mean.y(), pose.mean.phi()});

@@ -144,16 +144,22 @@ void SlamApp::run(std::ostream& out)
     const SlamConfig cfg = SlamConfig::fromIni(params, iniDir);
     const SlamResult r = runSlam(cfg);
     writeRunOutputs(r, outDir);
+    const std::string algo = mrpt::typemeta::TEnumType<Algorithm>::value2name(cfg.slam.algorithm);
     char buf[512];
-    std::snprintf(buf, sizeof(buf),
-                  "%s on %s (%zu steps, seed %u): position RMSE %.4f m (odometry alone %.4f m), "
-                  "final error %.4f m, yaw RMSE %.3f deg, %zu landmarks, mean particles %.1f, "
-                  "filter CPU %.3f s\n",
-                  mrpt::typemeta::TEnumType<Algorithm>::value2name(cfg.slam.algorithm).c_str(),
-                  mrpt::system::extractFileName(cfg.run.rawlog).c_str(), r.steps.size(),
-                  cfg.run.random_seed, r.position_rmse_m, r.odometry_position_rmse_m,
-                  r.final_position_error_m, r.yaw_rmse_deg, r.landmarks.size(), r.mean_particles,
-                  r.filter_cpu_s);
+    int n = std::snprintf(buf, sizeof(buf), "%s on %s (%zu steps, seed %u): ", algo.c_str(),
+                          mrpt::system::extractFileName(cfg.run.rawlog).c_str(), r.steps.size(),
+                          cfg.run.random_seed);
+    if (r.groundTruth.empty())
+        n += std::snprintf(buf + n, sizeof(buf) - n, "no ground truth, ");
+    else
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "position RMSE %.4f m (odometry alone %.4f m), final error %.4f m, "
+                           "yaw RMSE %.3f deg, ",
+                           r.position_rmse_m, r.odometry_position_rmse_m, r.final_position_error_m,
+                           r.yaw_rmse_deg);
+    std::snprintf(buf + n, sizeof(buf) - n,
+                  "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
+                  r.mean_particles, r.filter_cpu_s);
     out << buf << "outputs in " << outDir << "\n";
 }
 

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -21,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detail/cpu_time.h"
 #include "detail/errors.h"
 #include "detail/ini.h"
 
@@ -77,12 +77,6 @@ void rejectUnknownKeys(const mrpt::config::CConfigFileBase& ini,
                                         ": unknown key (see acslam-cli run --dump-defaults)");
 }
 
-double threadCpuSeconds()
-{
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 }  // namespace
 
 void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
@@ -224,7 +218,7 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
     for (size_t k = 0; k < rawlog.steps.size(); k++)
     {
         const Step& step = rawlog.steps[k];
-        const double t0 = threadCpuSeconds();
+        const double t0 = detail::threadCpuSeconds();
         try
         {
             pf.executeOn(pdf, step.action.get(), step.frame.get());
@@ -237,7 +231,7 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
         StepRecord rec;
         rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
                                                                      : pdf.weightedMeanPose();
-        rec.cpu_s = threadCpuSeconds() - t0;
+        rec.cpu_s = detail::threadCpuSeconds() - t0;
         const double t = mrpt::Clock::toDouble(step.timestamp);
         rec.time = t > 0 ? t : static_cast<double>(k);
         rec.particles = pdf.particlesCount();
