@@ -171,6 +171,11 @@ TEST_CASE("bad rawlogs: errors name the file and the entry", "[rawlog][bad-input
         writeRawlog(dir + "/neg.rawlog", {act, frameOf(bearingRange({{-1.0f, 0.1f}}))});
         CHECK(contains(errorOf(dir + "/neg.rawlog"), "entry 1: measurement 0 has range -1"));
     }
+    SECTION("zero range")
+    {
+        writeRawlog(dir + "/zero.rawlog", {act, frameOf(bearingRange({{0.0f, 0.1f}}))});
+        CHECK(contains(errorOf(dir + "/zero.rawlog"), "entry 1: measurement 0 has range 0"));
+    }
     SECTION("wrong class")
     {
         auto pose = std::make_shared<mrpt::poses::CPose2D>(1, 2, 3);

@@ -51,9 +51,9 @@ size_t checkBearingRange(const CObservationBearingRange& obs, const EntryError& 
     for (size_t i = 0; i < obs.sensedData.size(); i++)
     {
         const auto& d = obs.sensedData[i];
-        if (!std::isfinite(d.range) || d.range < 0)
+        if (!std::isfinite(d.range) || !(d.range > 0))
             fail("measurement " + std::to_string(i) + " has range " + std::to_string(d.range) +
-                 " (must be finite and >= 0)");
+                 " (must be finite and > 0)");
         if (!std::isfinite(d.yaw))
             fail("measurement " + std::to_string(i) + " has a non-finite bearing");
     }

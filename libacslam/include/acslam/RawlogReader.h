@@ -48,7 +48,7 @@ struct Rawlog
  *
  * Throws std::runtime_error naming the file and entry on: a missing, truncated or non-rawlog
  * file; an entry of a class that is neither a frame, an action nor an observation; two actions
- * without a frame between them; a non-finite odometry increment; a NaN, infinite or negative
+ * without a frame between them; a non-finite odometry increment; a NaN, infinite, zero or negative
  * range or a non-finite bearing; no odometry or no bearing-range observation at all. */
 Rawlog readRawlog(const std::string& path);
 
