@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file GroundTruth.cpp
- * @brief Readers for ground-truth robot paths and landmark maps.
+ * @brief Reader for ground-truth robot paths.
  */
 #include <acslam/GroundTruth.h>
 #include <mrpt/system/filesystem.h>
@@ -61,23 +61,6 @@ std::vector<TPose2D> loadRobotPath(const std::string& path)
                                                 std::to_string(v.size()));
                });
     if (out.empty()) throw std::runtime_error(path + ": no ground-truth rows");
-    return out;
-}
-
-std::vector<TrueLandmark> loadLandmarks(const std::string& path)
-{
-    std::vector<TrueLandmark> out;
-    forEachRow(path,
-               [&](const std::vector<double>& v, size_t lineNo)
-               {
-                   if (v.size() != 2 && v.size() != 3 && v.size() != 7)
-                       throw std::runtime_error(path + ":" + std::to_string(lineNo) +
-                                                ": expected 7 columns (x y z type 0 0 ID), 3 or 2");
-                   TrueLandmark lm;
-                   lm.position = {v[0], v[1]};
-                   if (v.size() > 2) lm.id = static_cast<int32_t>(v.back());
-                   out.push_back(lm);
-               });
     return out;
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file GroundTruth.h
- * @brief Ground-truth files in the formats MRPT's simul-landmarks writes.
+ * @brief Ground-truth robot paths in the format MRPT's simul-landmarks writes.
  */
 #pragma once
 
@@ -15,17 +15,6 @@ namespace acslam
  * kf-slam_demo_ground_truth_robot_path.txt) or `x y yaw`; lines starting with % or # are
  * comments. Throws std::runtime_error naming the file and line on a malformed row. */
 std::vector<TPose2D> loadRobotPath(const std::string& path);
-
-/** A ground-truth landmark. */
-struct TrueLandmark
-{
-    Vector2 position;
-    int32_t id = -1;
-};
-
-/** Landmarks, one per row: `x y z type 0 0 ID` (as kf-slam_demo_ground_truth.txt); `x y` or
- * `x y ID` rows are accepted too. */
-std::vector<TrueLandmark> loadLandmarks(const std::string& path);
 
 /** The path re-expressed relative to its first pose, so that it starts at (0, 0, 0) as the
  * filters do. */
