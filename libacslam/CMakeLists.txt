@@ -7,6 +7,7 @@ add_library(acslam
   src/FastSlamPdf_TOptions.cpp
   src/RawlogReader.cpp
   src/GroundTruth.cpp
+  src/Dataset.cpp
   src/MrptBaselines.cpp
   src/SlamRun.cpp
   src/SlamApp.cpp

@@ -13,5 +13,6 @@ target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets")
+  ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets"
+  ACSLAM_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 catch_discover_tests(acslam_tests EXTRA_ARGS --warn NoTests)
