@@ -35,14 +35,7 @@ std::vector<TPose2D> loadRobotPath(const std::string& path)
 std::vector<TPose2D> relativeToFirst(const std::vector<TPose2D>& path)
 {
     std::vector<TPose2D> out;
-    if (path.empty()) return out;
-    const TPose2D& o = path.front();
-    const double c = std::cos(o.phi), s = std::sin(o.phi);
-    for (const auto& p : path)
-    {
-        const double dx = p.x - o.x, dy = p.y - o.y;
-        out.push_back({c * dx + s * dy, -s * dx + c * dy, wrapAngle(p.phi - o.phi)});
-    }
+    for (const auto& p : path) out.push_back(between(path.front(), p));
     return out;
 }
 

@@ -85,6 +85,24 @@ void MotionModelOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                  "Thrun: additional heading std per step [deg]");
 }
 
+CActionRobotMovement2D::TMotionModelOptions toMrpt(const MotionModelOptions& o)
+{
+    CActionRobotMovement2D::TMotionModelOptions mo;
+    mo.modelSelection = o.motion_model == MotionModelType::Thrun
+                            ? CActionRobotMovement2D::mmThrun
+                            : CActionRobotMovement2D::mmGaussian;
+    mo.gaussianModel = {o.gaussian_a1, o.gaussian_a2,         o.gaussian_a3,
+                        o.gaussian_a4, o.gaussian_min_std_xy, o.gaussian_min_std_phi};
+    auto& t = mo.thrunModel;
+    t.alfa1_rot_rot = static_cast<float>(o.thrun_alpha1_rot_rot);
+    t.alfa2_rot_trans = static_cast<float>(o.thrun_alpha2_rot_trans);
+    t.alfa3_trans_trans = static_cast<float>(o.thrun_alpha3_trans_trans);
+    t.alfa4_trans_rot = static_cast<float>(o.thrun_alpha4_trans_rot);
+    t.additional_std_XY = static_cast<float>(o.thrun_additional_std_xy);
+    t.additional_std_phi = static_cast<float>(o.thrun_additional_std_phi);
+    return mo;
+}
+
 namespace
 {
 /** Lower factor L with L L^T = C for a symmetric positive semi-definite C. */
@@ -142,12 +160,7 @@ MotionModel::MotionModel(const CActionRobotMovement2D& action, const MotionModel
         if (opts.motion_model == MotionModelType::Gaussian)
         {
             CActionRobotMovement2D a;
-            CActionRobotMovement2D::TMotionModelOptions mo;
-            mo.modelSelection = CActionRobotMovement2D::mmGaussian;
-            mo.gaussianModel = {opts.gaussian_a1,         opts.gaussian_a2,
-                                opts.gaussian_a3,         opts.gaussian_a4,
-                                opts.gaussian_min_std_xy, opts.gaussian_min_std_phi};
-            a.computeFromOdometry(raw, mo);
+            a.computeFromOdometry(raw, toMrpt(opts));
             a.poseChange->getCovarianceAndMean(cov, mean);
         }
         else

@@ -2,14 +2,19 @@
 /** @file SlamApp.cpp
  * @brief Command-line parsing and dispatch of acslam-cli.
  */
+#include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
 #include <acslam/SlamRun.h>
 #include <mrpt/3rdparty/tclap/CmdLine.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/system/filesystem.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,97 +58,51 @@ bool wantsHelp(int argc, const char* const* argv)
     }
     return false;
 }
-}  // namespace
 
-SlamApp::SlamApp() : mrpt::system::COutputLogger("acslam") {}
-
-std::string SlamApp::usage()
+/** The INI file of --ini, and the folder its relative paths are resolved against. */
+struct IniFile
 {
-    return "acslam-cli: particle-filter landmark SLAM (FastSLAM 1.0/2.0, CESLAM, ACSLAM) on MRPT\n"
-           "\n"
-           "Usage:\n"
-           "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
-           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM] [--seed N] --out DIR\n"
-           "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
-           "      metrics.json and config.ini into DIR and prints the accuracy.\n"
-           "  acslam-cli run --dump-defaults\n"
-           "      Prints a commented INI with every option and its default.\n"
-           "  acslam-cli COMMAND --help\n"
-           "      Options of one command.\n";
+    mrpt::config::CConfigFileMemory content;
+    std::string dir;
+};
+IniFile loadIni(const std::string& path)
+{
+    IniFile f;
+    f.content.setContent(readTextFile(path));
+    f.dir = mrpt::system::extractFileDirectory(absolute(path));
+    if (f.dir.empty()) f.dir = ".";
+    return f;
 }
 
-void SlamApp::initialize(int argc, const char* const* argv)
+/** Parses `acslam-cli COMMAND args...` with TCLAP (argv[0] then the command's arguments);
+ * returns false when --help was given (usage printed to `out`). */
+bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first)
 {
-    if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
-        std::string(argv[1]) == "help")
-    {
-        command = "help";
-        return;
-    }
-    command = argv[1];
-    if (command != "run")
-        throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
-
-    TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
     ThrowingOutput output;
     cmd.setOutput(&output);
-    TCLAP::ValueArg<std::string> ini("", "ini", "INI file (MRPT dialect)", false, "", "FILE", cmd);
-    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
-                                        "", "FILE", cmd);
-    TCLAP::ValueArg<std::string> gt("", "ground-truth",
-                                    "robot-path ground truth (overrides [SLAM_App] ground_truth)",
-                                    false, "", "FILE", cmd);
-    TCLAP::ValueArg<std::string> algorithm(
-        "", "algorithm", "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM])", false,
-        "", "NAME", cmd);
-    TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
-                                      "N", cmd);
-    TCLAP::ValueArg<std::string> out("", "out", "output directory", false, "", "DIR", cmd);
-    TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
-
-    // TCLAP wants argv[0] then the command's arguments.
     std::vector<const char*> args{argv[0]};
-    for (int i = 2; i < argc; i++) args.push_back(argv[i]);
+    for (int i = first; i < argc; i++) args.push_back(argv[i]);
     if (wantsHelp(argc, argv))
     {
         TCLAP::StdOutput().usage(cmd);
-        command = "done";
-        return;
+        return false;
     }
     cmd.parse(static_cast<int>(args.size()), args.data());
-
-    dumpDefaults = dump.getValue();
-    if (dumpDefaults) return;
-    if (!ini.isSet()) throw std::invalid_argument("run: --ini FILE is required");
-    if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
-    params.setContent(readTextFile(ini.getValue()));
-    iniDir = mrpt::system::extractFileDirectory(absolute(ini.getValue()));
-    if (iniDir.empty()) iniDir = ".";
-    outDir = out.getValue();
-    if (rawlog.isSet()) params.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
-    if (gt.isSet()) params.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
-    if (algorithm.isSet()) params.write("FastSLAM", "algorithm", algorithm.getValue());
-    if (seed.isSet()) params.write("SLAM_App", "random_seed", seed.getValue());
+    return true;
 }
 
-void SlamApp::run(std::ostream& out)
+std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
 {
-    if (command == "help")
-    {
-        out << usage();
-        return;
-    }
-    if (command == "done") return;
-    if (dumpDefaults)
-    {
-        mrpt::config::CConfigFileMemory ini;
-        SlamConfig{}.saveToIni(ini);
-        out << "# acslam-cli run: every option with its default.\n" << ini.getContent();
-        return;
-    }
-    const SlamConfig cfg = SlamConfig::fromIni(params, iniDir);
-    const SlamResult r = runSlam(cfg);
-    writeRunOutputs(r, outDir);
+    if (!arg.isSet()) return std::nullopt;
+    char* end = nullptr;
+    const long long v = std::strtoll(arg.getValue().c_str(), &end, 10);
+    if (arg.getValue().empty() || *end != '\0' || v < 0 || v > 0xffffffffLL)
+        throw std::invalid_argument("--seed " + arg.getValue() + ": not a non-negative integer");
+    return static_cast<uint32_t>(v);
+}
+
+std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
+{
     const std::string algo = mrpt::typemeta::TEnumType<Algorithm>::value2name(cfg.slam.algorithm);
     char buf[512];
     int n = std::snprintf(buf, sizeof(buf), "%s on %s (%zu steps, seed %u): ", algo.c_str(),
@@ -160,7 +119,116 @@ void SlamApp::run(std::ostream& out)
     std::snprintf(buf + n, sizeof(buf) - n,
                   "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
                   r.mean_particles, r.filter_cpu_s);
-    out << buf << "outputs in " << outDir << "\n";
+    return buf;
+}
+
+std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini", "INI file (MRPT dialect)", false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
+                                        "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gt("", "ground-truth",
+                                    "robot-path ground truth (overrides [SLAM_App] ground_truth)",
+                                    false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> algorithm(
+        "", "algorithm", "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM])", false,
+        "", "NAME", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
+                                      "N", cmd);
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", false, "", "DIR", cmd);
+    TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
+    if (!parseCommand(cmd, argc, argv, 2)) return {};
+
+    if (dump.getValue())
+        return [](std::ostream& o)
+        {
+            mrpt::config::CConfigFileMemory ini;
+            SlamConfig{}.saveToIni(ini);
+            o << "# acslam-cli run: every option with its default.\n" << ini.getContent();
+        };
+    if (!ini.isSet()) throw std::invalid_argument("run: --ini FILE is required");
+    if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
+    IniFile f = loadIni(ini.getValue());
+    if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
+    if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
+    if (algorithm.isSet()) f.content.write("FastSLAM", "algorithm", algorithm.getValue());
+    if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
+    const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
+    return [cfg, outDir = out.getValue()](std::ostream& o)
+    {
+        const SlamResult r = runSlam(cfg);
+        writeRunOutputs(r, outDir);
+        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
+    };
+}
+
+std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli simulate: write a simulated rawlog and its ground truth", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini", "INI file with a [Simulator] section", true, "",
+                                     "FILE", cmd);
+    TCLAP::ValueArg<std::string> out("", "out",
+                                     "output prefix: writes PREFIX.rawlog, PREFIX.ini and "
+                                     "PREFIX_ground_truth*.txt",
+                                     true, "", "PREFIX", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "noise seed (overrides [Simulator] random_seed)",
+                                      false, "", "N", cmd);
+    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    const IniFile f = loadIni(ini.getValue());
+    const auto s = parseSeed(seed);
+    return [text = f.content.getContent(), dir = f.dir, s, prefix = out.getValue()](std::ostream& o)
+    {
+        const mrpt::config::CConfigFileMemory content(text);
+        const Dataset d = simulateToFiles(content, dir, prefix, s);
+        size_t measurements = 0;
+        for (const auto& step : d.steps)
+            if (const auto obs =
+                    step.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+                measurements += obs->sensedData.size();
+        o << "simulated " << d.steps.size() << " steps, " << d.landmarks.size() << " landmarks, "
+          << measurements << " landmark measurements: " << prefix << ".rawlog\n";
+    };
+}
+}  // namespace
+
+SlamApp::SlamApp() : mrpt::system::COutputLogger("acslam") {}
+
+std::string SlamApp::usage()
+{
+    return "acslam-cli: particle-filter landmark SLAM (FastSLAM 1.0/2.0, CESLAM, ACSLAM) on MRPT\n"
+           "\n"
+           "Usage:\n"
+           "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
+           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM] [--seed N] --out DIR\n"
+           "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
+           "      metrics.json and config.ini into DIR and prints the accuracy.\n"
+           "  acslam-cli run --dump-defaults\n"
+           "      Prints a commented INI with every option and its default.\n"
+           "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"
+           "      Simulates [Simulator] of FILE: PREFIX.rawlog, PREFIX.ini and ground truth.\n"
+           "  acslam-cli COMMAND --help\n"
+           "      Options of one command.\n";
+}
+
+void SlamApp::initialize(int argc, const char* const* argv)
+{
+    const std::string command = argc < 2 ? "help" : argv[1];
+    m_job = {};
+    if (command == "help" || command == "--help" || command == "-h")
+        m_job = [](std::ostream& o) { o << usage(); };
+    else if (command == "run")
+        m_job = parseRun(argc, argv);
+    else if (command == "simulate")
+        m_job = parseSimulate(argc, argv);
+    else
+        throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
+}
+
+void SlamApp::run(std::ostream& out)
+{
+    if (m_job) m_job(out);
 }
 
 int cliMain(int argc, const char* const* argv, std::ostream& out, std::ostream& err)

@@ -63,20 +63,6 @@ void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
     requireKey(o.sampleSize >= 1, s, "sampleSize", o.sampleSize, "must be >= 1");
 }
 
-/** Every key of `section` in `ini` must be one that `saved` (the options written out) has. */
-void rejectUnknownKeys(const mrpt::config::CConfigFileBase& ini,
-                       const mrpt::config::CConfigFileBase& saved, const std::string& section)
-{
-    std::vector<std::string> known, given;
-    saved.getAllKeys(section, known);
-    ini.getAllKeys(section, given);
-    const std::set<std::string> knownSet(known.begin(), known.end());
-    for (const auto& k : given)
-        if (!knownSet.count(k))
-            throw std::invalid_argument("INI [" + section + "] " + k +
-                                        ": unknown key (see acslam-cli run --dump-defaults)");
-}
-
 }  // namespace
 
 void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
@@ -123,7 +109,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.saveToIni(saved);
     mrpt::config::CConfigFileMemory reparsed(saved.getContent());
     for (const char* s : {kRunSection, kPfSection, kSlamSection})
-        rejectUnknownKeys(ini, reparsed, s);
+        detail::rejectUnknownKeys(ini, reparsed, s, "see acslam-cli run --dump-defaults");
 
     cfg.run.loadFromConfigFile(ini, kRunSection);
     cfg.run.rawlog = resolve(cfg.run.rawlog, baseDir);

@@ -22,6 +22,13 @@ TPose2D compose(const TPose2D& a, const TPose2D& b)
     return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrapAngle(a.phi + b.phi)};
 }
 
+TPose2D between(const TPose2D& a, const TPose2D& b)
+{
+    const double c = std::cos(a.phi), s = std::sin(a.phi);
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    return {c * dx + s * dy, -s * dx + c * dy, wrapAngle(b.phi - a.phi)};
+}
+
 Matrix3 composeJacobianIncrement(const TPose2D& a)
 {
     const double c = std::cos(a.phi), s = std::sin(a.phi);

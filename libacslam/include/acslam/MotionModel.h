@@ -7,13 +7,9 @@
 
 #include <acslam/range_bearing.h>
 #include <mrpt/config/CLoadableOptions.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/random/RandomGenerators.h>
 #include <mrpt/typemeta/TEnumType.h>
-
-namespace mrpt::obs
-{
-class CActionRobotMovement2D;
-}
 
 namespace acslam
 {
@@ -47,6 +43,10 @@ struct MotionModelOptions : public mrpt::config::CLoadableOptions
     double thrun_additional_std_xy = 0.001;                 //!< [m]
     double thrun_additional_std_phi = mrpt::DEG2RAD(0.05);  //!< [rad]; INI key in degrees
 };
+
+/** The same model as MRPT's motion-model options (Gaussian unless `motion_model` is Thrun), to
+ * write into a CActionRobotMovement2D. */
+mrpt::obs::CActionRobotMovement2D::TMotionModelOptions toMrpt(const MotionModelOptions& o);
 
 /** The motion of one step: the increment's mean and covariance (robot frame), and a sampler.
  * A default-constructed model is "no motion" (zero increment, zero covariance). */

@@ -4,36 +4,31 @@
  */
 #pragma once
 
-#include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/system/COutputLogger.h>
 
+#include <functional>
 #include <iosfwd>
 #include <string>
-#include <vector>
 
 namespace acslam
 {
-/** `acslam-cli COMMAND [options]`. Commands: `run`. */
+/** `acslam-cli COMMAND [options]`. Commands: `run`, `simulate`. */
 class SlamApp : public mrpt::system::COutputLogger
 {
 public:
     SlamApp();
 
-    /** Parses the command line; throws std::invalid_argument on bad usage. After it,
-     * `params` holds the INI with the command-line overrides applied. */
+    /** Parses the command line; throws std::invalid_argument on bad usage. */
     void initialize(int argc, const char* const* argv);
 
     /** Runs the parsed command, printing a summary to `out`; throws on error. */
     void run(std::ostream& out);
 
-    std::string command;                     //!< run | help
-    mrpt::config::CConfigFileMemory params;  //!< the INI (with overrides)
-    std::string iniDir = ".";                //!< base for the INI's relative paths
-    std::string outDir;                      //!< --out
-    bool dumpDefaults = false;               //!< --dump-defaults
-
     /** The top-level usage text. */
     static std::string usage();
+
+private:
+    std::function<void(std::ostream&)> m_job;  //!< the parsed command
 };
 
 /** The whole CLI: returns the process exit code, errors printed to `err` on one line. */

@@ -30,6 +30,9 @@ double wrapAngle(double a);
 /** Pose composition a (+) b (b expressed in a's frame), angle wrapped. */
 TPose2D compose(const TPose2D& a, const TPose2D& b);
 
+/** The pose of `b` in the frame of `a` (a^-1 (+) b): the increment from a to b. */
+TPose2D between(const TPose2D& a, const TPose2D& b);
+
 /** Jacobian of compose(a, b) with respect to b (a rotation by a.phi). */
 Matrix3 composeJacobianIncrement(const TPose2D& a);
 

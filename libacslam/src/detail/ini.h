@@ -9,12 +9,15 @@
 
 #include <mrpt/typemeta/TEnumType.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace acslam::detail
 {
@@ -91,19 +94,45 @@ E readEnum(const mrpt::config::CConfigFileBase& c, const std::string& s, const s
     requireKey(false, s, key, v, "unknown value (valid: " + valid + ")");
     return def;
 }
-inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
-                         const std::string& key, double radians, const std::string& comment)
+/** The shortest decimal text that reads back as exactly `x`. */
+inline std::string shortest(double x)
 {
-    c.write(s, key, mrpt::RAD2DEG(radians), mrpt::config::MRPT_SAVE_NAME_PADDING(),
-            mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), x);
+    return std::string(buf, r.ptr);
 }
 /** A value written with a comment, under an explicit key. */
 template <typename T>
 void writeKey(mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& key,
               const T& value, const std::string& comment)
 {
-    c.write(s, key, value, mrpt::config::MRPT_SAVE_NAME_PADDING(),
-            mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+    if constexpr (std::is_floating_point_v<T>)
+        c.write(s, key, shortest(value), mrpt::config::MRPT_SAVE_NAME_PADDING(),
+                mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+    else
+        c.write(s, key, value, mrpt::config::MRPT_SAVE_NAME_PADDING(),
+                mrpt::config::MRPT_SAVE_VALUE_PADDING(), comment);
+}
+
+inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
+                         const std::string& key, double radians, const std::string& comment)
+{
+    writeKey(c, s, key, mrpt::RAD2DEG(radians), comment);
+}
+
+/** Every key of `section` in `ini` must be one that `saved` (the options written out) has. */
+inline void rejectUnknownKeys(const mrpt::config::CConfigFileBase& ini,
+                              const mrpt::config::CConfigFileBase& saved,
+                              const std::string& section, const std::string& hint)
+{
+    std::vector<std::string> known, given;
+    saved.getAllKeys(section, known);
+    ini.getAllKeys(section, given);
+    const std::set<std::string> knownSet(known.begin(), known.end());
+    for (const auto& k : given)
+        if (!knownSet.count(k))
+            throw std::invalid_argument("INI [" + section + "] " + k + ": unknown key (" + hint +
+                                        ")");
 }
 
 }  // namespace acslam::detail

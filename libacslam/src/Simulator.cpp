@@ -1,0 +1,604 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Simulator.cpp
+ * @brief World, path, odometry, landmark sensor and laser of the simulator.
+ */
+#include <acslam/Simulator.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/system/filesystem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "detail/ini.h"
+
+namespace acslam
+{
+using mrpt::obs::CObservation2DRangeScan;
+using mrpt::obs::CObservationBearingRange;
+
+std::optional<double> rayCircle(const Vector2& origin, double angle, const Vector2& c, double r)
+{
+    // |o + t u - c|^2 = r^2  ->  t^2 + 2 t (u . d) + |d|^2 - r^2 = 0, d = o - c.
+    const Vector2 u(std::cos(angle), std::sin(angle));
+    const Vector2 d = origin - c;
+    const double b = u.dot(d), q = d.squaredNorm() - r * r;
+    const double disc = b * b - q;
+    if (disc < 0) return std::nullopt;
+    const double sq = std::sqrt(disc);
+    const double t0 = -b - sq, t1 = -b + sq;
+    if (t0 >= 0) return t0;
+    if (t1 >= 0) return t1;
+    return std::nullopt;
+}
+
+std::optional<double> raySegment(const Vector2& origin, double angle, const Segment& s)
+{
+    // o + t u = a + v (b - a), t >= 0, v in [0, 1].
+    const Vector2 u(std::cos(angle), std::sin(angle));
+    const Vector2 e = s.b - s.a, w = s.a - origin;
+    const double den = u.x() * e.y() - u.y() * e.x();
+    if (std::abs(den) < 1e-12) return std::nullopt;
+    const double t = (w.x() * e.y() - w.y() * e.x()) / den;
+    const double v = (w.x() * u.y() - w.y() * u.x()) / den;
+    if (t < 0 || v < 0 || v > 1) return std::nullopt;
+    return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options
+// ---------------------------------------------------------------------------------------------
+namespace
+{
+using detail::requireKey;
+
+/** Items of a comma-separated list, each split into words. */
+std::vector<std::vector<std::string>> listItems(const std::string& v)
+{
+    std::vector<std::vector<std::string>> out;
+    std::stringstream items(v);
+    std::string item;
+    while (std::getline(items, item, ','))
+    {
+        std::istringstream words(item);
+        std::vector<std::string> w;
+        for (std::string x; words >> x;) w.push_back(x);
+        if (!w.empty()) out.push_back(w);
+    }
+    return out;
+}
+
+double toNumber(const std::string& word, const std::string& s, const std::string& key,
+                const std::string& value)
+{
+    char* end = nullptr;
+    const double x = std::strtod(word.c_str(), &end);
+    requireKey(end && *end == '\0' && std::isfinite(x), s, key, value,
+               "'" + word + "' is not a finite number");
+    return x;
+}
+
+/** A list of items of exactly `n` numbers each. */
+std::vector<std::vector<double>> readNumberList(const mrpt::config::CConfigFileBase& c,
+                                                const std::string& s, const std::string& key,
+                                                size_t n, const std::string& itemForm)
+{
+    const std::string v = c.read_string(s, key, "");
+    std::vector<std::vector<double>> out;
+    for (const auto& words : listItems(v))
+    {
+        requireKey(words.size() == n, s, key, v, "each item must be '" + itemForm + "'");
+        std::vector<double> nums;
+        for (const auto& w : words) nums.push_back(toNumber(w, s, key, v));
+        out.push_back(nums);
+    }
+    return out;
+}
+
+std::vector<Vector2> readPoints(const mrpt::config::CConfigFileBase& c, const std::string& s,
+                                const std::string& key)
+{
+    std::vector<Vector2> out;
+    for (const auto& p : readNumberList(c, s, key, 2, "x y")) out.emplace_back(p[0], p[1]);
+    return out;
+}
+
+std::string joinItems(const std::vector<std::string>& items)
+{
+    std::string out;
+    for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+    return out;
+}
+
+std::string num(double x)
+{
+    std::ostringstream o;
+    o.precision(10);
+    o << x;
+    return o.str();
+}
+
+std::string pointsToString(const std::vector<Vector2>& pts)
+{
+    std::vector<std::string> items;
+    for (const auto& p : pts) items.push_back(num(p.x()) + " " + num(p.y()));
+    return joinItems(items);
+}
+
+/** Writes a value that may be empty (MRPT's parser reads "key = // comment" as a value). */
+void writeList(mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& key,
+               const std::string& v, const std::string& comment)
+{
+    if (v.empty())
+        c.write(s, key, v);
+    else
+        detail::writeKey(c, s, key, v, comment);
+}
+
+void readPose(const mrpt::config::CConfigFileBase& c, const std::string& s,
+              const std::string& prefix, TPose2D& p)
+{
+    p.x = detail::readDouble(c, s, prefix + "_x", p.x);
+    p.y = detail::readDouble(c, s, prefix + "_y", p.y);
+    p.phi = detail::readDegrees(c, s, prefix + "_yaw_deg", p.phi);
+}
+
+void writePose(mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& prefix,
+               const TPose2D& p, const std::string& what)
+{
+    detail::writeKey(c, s, prefix + "_x", p.x, what + " on the robot: x [m]");
+    detail::writeKey(c, s, prefix + "_y", p.y, what + " on the robot: y [m]");
+    detail::writeDegrees(c, s, prefix + "_yaw_deg", p.phi, what + " on the robot: yaw [deg]");
+}
+}  // namespace
+
+void SimulatorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
+                                          const std::string& s)
+{
+    using namespace detail;
+    world_min_x = readDouble(c, s, "world_min_x", world_min_x);
+    world_min_y = readDouble(c, s, "world_min_y", world_min_y);
+    world_max_x = readDouble(c, s, "world_max_x", world_max_x);
+    world_max_y = readDouble(c, s, "world_max_y", world_max_y);
+    requireKey(world_max_x > world_min_x && world_max_y > world_min_y, s, "world_max_x",
+               world_max_x, "the world must have positive width and height");
+    boundary_walls = readBool(c, s, "boundary_walls", boundary_walls);
+    walls.clear();
+    for (const auto& w : readNumberList(c, s, "walls", 4, "x1 y1 x2 y2"))
+        walls.push_back({{w[0], w[1]}, {w[2], w[3]}});
+    pole_radius = readDouble(c, s, "pole_radius", pole_radius);
+    requireKey(pole_radius >= 0, s, "pole_radius", pole_radius, "must be >= 0");
+    landmarks = readPoints(c, s, "landmarks");
+    landmark_boxes.clear();
+    for (const auto& b : readNumberList(c, s, "landmark_boxes", 5, "min_x min_y max_x max_y count"))
+    {
+        requireKey(b[2] >= b[0] && b[3] >= b[1] && b[4] >= 0 && b[4] == std::floor(b[4]), s,
+                   "landmark_boxes", c.read_string(s, "landmark_boxes", ""),
+                   "each box needs max >= min and a non-negative integer count");
+        landmark_boxes.push_back({b[0], b[1], b[2], b[3], static_cast<unsigned>(b[4])});
+    }
+    landmarks_csv = c.read_string(s, "landmarks_csv", landmarks_csv);
+    world_seed = readUnsigned(c, s, "world_seed", world_seed);
+
+    const std::string cmd = c.read_string(s, "commands", "");
+    commands.clear();
+    for (const auto& w : listItems(cmd))
+    {
+        requireKey((w.size() == 2 || w.size() == 3) && (w[0] == "forward" || w[0] == "turn"), s,
+                   "commands", cmd, "each item must be 'forward METRES [xN]' or 'turn DEG [xN]'");
+        Command k;
+        k.turn = w[0] == "turn";
+        k.amount = toNumber(w[1], s, "commands", cmd);
+        if (k.turn) k.amount = mrpt::DEG2RAD(k.amount);
+        if (w.size() == 3)
+        {
+            requireKey(w[2].size() > 1 && w[2][0] == 'x', s, "commands", cmd,
+                       "a repeat count is written xN, e.g. x40");
+            const double n = toNumber(w[2].substr(1), s, "commands", cmd);
+            requireKey(n >= 1 && n == std::floor(n), s, "commands", cmd,
+                       "a repeat count must be a positive integer");
+            k.repeat = static_cast<unsigned>(n);
+        }
+        commands.push_back(k);
+    }
+    command_dt = readDouble(c, s, "command_dt", command_dt);
+    requireKey(command_dt > 0, s, "command_dt", command_dt, "must be > 0");
+    waypoints = readPoints(c, s, "waypoints");
+    waypoints_csv = c.read_string(s, "waypoints_csv", waypoints_csv);
+    speed = readDouble(c, s, "speed", speed);
+    requireKey(speed > 0, s, "speed", speed, "must be > 0");
+    wheelbase = readDouble(c, s, "wheelbase", wheelbase);
+    requireKey(wheelbase > 0, s, "wheelbase", wheelbase, "must be > 0");
+    max_steer = readDegrees(c, s, "max_steer_deg", max_steer);
+    requireKey(max_steer > 0 && max_steer < M_PI / 2, s, "max_steer_deg", mrpt::RAD2DEG(max_steer),
+               "must be in (0, 90)");
+    max_steer_rate = readDegrees(c, s, "max_steer_rate_deg", max_steer_rate);
+    requireKey(max_steer_rate > 0, s, "max_steer_rate_deg", mrpt::RAD2DEG(max_steer_rate),
+               "must be > 0");
+    control_dt = readDouble(c, s, "control_dt", control_dt);
+    requireKey(control_dt > 0, s, "control_dt", control_dt, "must be > 0");
+    controls_per_step = readUnsigned(c, s, "controls_per_step", controls_per_step);
+    requireKey(controls_per_step >= 1, s, "controls_per_step", controls_per_step, "must be >= 1");
+    waypoint_tolerance = readDouble(c, s, "waypoint_tolerance", waypoint_tolerance);
+    requireKey(waypoint_tolerance > 0, s, "waypoint_tolerance", waypoint_tolerance, "must be > 0");
+    loops = readUnsigned(c, s, "loops", loops);
+    requireKey(loops >= 1, s, "loops", loops, "must be >= 1");
+    max_steps = readUnsigned(c, s, "max_steps", max_steps);
+
+    odometry.loadFromConfigFile(c, s);
+    requireKey(odometry.motion_model != MotionModelType::FromRawlog, s, "motion_model",
+               odometry.motion_model, "the simulator needs Gaussian or Thrun");
+
+    readPose(c, s, "sensor", sensor_pose);
+    std_range = readDouble(c, s, "std_range", std_range);
+    requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
+    std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
+    requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
+    min_range = readDouble(c, s, "min_range", min_range);
+    max_range = readDouble(c, s, "max_range", max_range);
+    requireKey(min_range >= 0 && max_range > min_range, s, "max_range", max_range,
+               "need 0 <= min_range < max_range");
+    field_of_view = readDegrees(c, s, "field_of_view_deg", field_of_view);
+    requireKey(field_of_view > 0 && field_of_view <= 2 * M_PI, s, "field_of_view_deg",
+               mrpt::RAD2DEG(field_of_view), "must be in (0, 360]");
+    detection_probability = readDouble(c, s, "detection_probability", detection_probability);
+    requireKey(detection_probability >= 0 && detection_probability <= 1, s, "detection_probability",
+               detection_probability, "must be in [0, 1]");
+    occlusion_by_walls = readBool(c, s, "occlusion_by_walls", occlusion_by_walls);
+    hide_landmark_ids = readBool(c, s, "hide_landmark_ids", hide_landmark_ids);
+
+    laser = readBool(c, s, "laser", laser);
+    laser_beams = readUnsigned(c, s, "laser_beams", laser_beams);
+    requireKey(laser_beams >= 2, s, "laser_beams", laser_beams, "must be >= 2");
+    laser_field_of_view = readDegrees(c, s, "laser_field_of_view_deg", laser_field_of_view);
+    requireKey(laser_field_of_view > 0 && laser_field_of_view <= 2 * M_PI, s,
+               "laser_field_of_view_deg", mrpt::RAD2DEG(laser_field_of_view),
+               "must be in (0, 360]");
+    laser_max_range = readDouble(c, s, "laser_max_range", laser_max_range);
+    requireKey(laser_max_range > 0, s, "laser_max_range", laser_max_range, "must be > 0");
+    laser_std_range = readDouble(c, s, "laser_std_range", laser_std_range);
+    requireKey(laser_std_range >= 0, s, "laser_std_range", laser_std_range, "must be >= 0");
+    readPose(c, s, "laser", laser_pose);
+
+    random_seed = readUnsigned(c, s, "random_seed", random_seed);
+}
+
+void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
+                                        const std::string& s) const
+{
+    using detail::writeDegrees;
+    using detail::writeKey;
+    writeKey(c, s, "world_min_x", world_min_x, "world rectangle [m]; the robot starts at (0,0,0)");
+    writeKey(c, s, "world_min_y", world_min_y, "[m]");
+    writeKey(c, s, "world_max_x", world_max_x, "[m]");
+    writeKey(c, s, "world_max_y", world_max_y, "[m]");
+    writeKey(c, s, "boundary_walls", boundary_walls, "walls along the world rectangle");
+    std::vector<std::string> w;
+    for (const auto& x : walls)
+        w.push_back(num(x.a.x()) + " " + num(x.a.y()) + " " + num(x.b.x()) + " " + num(x.b.y()));
+    writeList(c, s, "walls", joinItems(w), "further walls: x1 y1 x2 y2, ... [m]");
+    writeKey(c, s, "pole_radius", pole_radius, "landmarks are poles of this radius [m]");
+    writeList(c, s, "landmarks", pointsToString(landmarks), "explicit landmarks: x y, ... [m]");
+    std::vector<std::string> b;
+    for (const auto& x : landmark_boxes)
+        b.push_back(num(x.min_x) + " " + num(x.min_y) + " " + num(x.max_x) + " " + num(x.max_y) +
+                    " " + std::to_string(x.count));
+    writeList(c, s, "landmark_boxes", joinItems(b),
+              "uniform random landmarks: min_x min_y max_x max_y count, ...");
+    writeList(c, s, "landmarks_csv", landmarks_csv, "CSV file of landmarks (header, x, y)");
+    writeKey(c, s, "world_seed", world_seed, "seed of landmark_boxes");
+    std::vector<std::string> k;
+    for (const auto& x : commands)
+        k.push_back(std::string(x.turn ? "turn " : "forward ") +
+                    num(x.turn ? mrpt::RAD2DEG(x.amount) : x.amount) +
+                    (x.repeat > 1 ? " x" + std::to_string(x.repeat) : ""));
+    writeList(c, s, "commands", joinItems(k),
+              "motion commands, one step each: forward METRES [xN], turn DEG [xN], ...");
+    writeKey(c, s, "command_dt", command_dt, "time per command step [s]");
+    writeList(c, s, "waypoints", pointsToString(waypoints),
+              "waypoints for the steering controller: x y, ... [m]");
+    writeList(c, s, "waypoints_csv", waypoints_csv, "CSV file of waypoints (header, x, y)");
+    writeKey(c, s, "speed", speed, "waypoint mode: speed [m/s]");
+    writeKey(c, s, "wheelbase", wheelbase, "waypoint mode: bicycle-model wheelbase [m]");
+    writeDegrees(c, s, "max_steer_deg", max_steer, "waypoint mode: steering limit [deg]");
+    writeDegrees(c, s, "max_steer_rate_deg", max_steer_rate,
+                 "waypoint mode: steering rate limit [deg/s]");
+    writeKey(c, s, "control_dt", control_dt, "waypoint mode: control period [s]");
+    writeKey(c, s, "controls_per_step", controls_per_step,
+             "waypoint mode: control periods per step");
+    writeKey(c, s, "waypoint_tolerance", waypoint_tolerance,
+             "waypoint mode: distance at which a waypoint is reached [m]");
+    writeKey(c, s, "loops", loops, "waypoint mode: passes over the waypoints");
+    writeKey(c, s, "max_steps", max_steps, "stop after this many steps (0: when the path ends)");
+    odometry.saveToConfigFile(c, s);
+    writePose(c, s, "sensor", sensor_pose, "landmark sensor");
+    writeKey(c, s, "std_range", std_range, "landmark range noise std [m]");
+    writeDegrees(c, s, "std_bearing_deg", std_bearing, "landmark bearing noise std [deg]");
+    writeKey(c, s, "min_range", min_range, "landmark sensor minimum range [m]");
+    writeKey(c, s, "max_range", max_range, "landmark sensor maximum range [m]");
+    writeDegrees(c, s, "field_of_view_deg", field_of_view, "landmark sensor field of view [deg]");
+    writeKey(c, s, "detection_probability", detection_probability,
+             "probability of detecting a landmark in view");
+    writeKey(c, s, "occlusion_by_walls", occlusion_by_walls, "walls hide the poles behind them");
+    writeKey(c, s, "hide_landmark_ids", hide_landmark_ids,
+             "write landmarkID = -1 (no known association)");
+    writeKey(c, s, "laser", laser, "add a CObservation2DRangeScan to every frame");
+    writeKey(c, s, "laser_beams", laser_beams, "laser beams");
+    writeDegrees(c, s, "laser_field_of_view_deg", laser_field_of_view, "laser aperture [deg]");
+    writeKey(c, s, "laser_max_range", laser_max_range, "laser maximum range [m]");
+    writeKey(c, s, "laser_std_range", laser_std_range, "laser range noise std [m]");
+    writePose(c, s, "laser", laser_pose, "laser");
+    writeKey(c, s, "random_seed", random_seed, "seed of odometry, sensor and laser noise");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simulator
+// ---------------------------------------------------------------------------------------------
+namespace
+{
+std::string resolvePath(const std::string& p, const std::string& baseDir)
+{
+    if (p.empty() || p.front() == '/') return p;
+    return baseDir + "/" + p;
+}
+
+std::vector<Vector2> csvPoints(const std::string& path)
+{
+    std::vector<Vector2> out;
+    for (const auto& r : loadCsv(path, 2)) out.emplace_back(r[0], r[1]);
+    return out;
+}
+
+double gaussian(mrpt::random::CRandomGenerator& rng, double sigma)
+{
+    return sigma > 0 ? sigma * rng.drawGaussian1D_normalized() : 0.0;
+}
+}  // namespace
+
+Simulator::Simulator(const SimulatorOptions& o) : m_opts(o)
+{
+    m_landmarks = o.landmarks;
+    if (!o.landmarks_csv.empty())
+        for (const auto& p : csvPoints(resolvePath(o.landmarks_csv, o.base_dir)))
+            m_landmarks.push_back(p);
+    mrpt::random::CRandomGenerator rng(o.world_seed);
+    for (const auto& b : o.landmark_boxes)
+        for (unsigned i = 0; i < b.count; i++)
+        {
+            const double x = rng.drawUniform(b.min_x, b.max_x);
+            const double y = rng.drawUniform(b.min_y, b.max_y);
+            m_landmarks.emplace_back(x, y);
+        }
+    if (o.boundary_walls)
+    {
+        const Vector2 p00(o.world_min_x, o.world_min_y), p10(o.world_max_x, o.world_min_y);
+        const Vector2 p11(o.world_max_x, o.world_max_y), p01(o.world_min_x, o.world_max_y);
+        m_walls = {{p00, p10}, {p10, p11}, {p11, p01}, {p01, p00}};
+    }
+    m_walls.insert(m_walls.end(), o.walls.begin(), o.walls.end());
+    const bool haveWaypoints = !o.waypoints.empty() || !o.waypoints_csv.empty();
+    if (o.commands.empty() == !haveWaypoints)
+        throw std::invalid_argument(
+            "INI [Simulator] commands: give either commands or waypoints (waypoints_csv), not "
+            "both or neither");
+}
+
+std::vector<TPose2D> Simulator::truePath() const
+{
+    const SimulatorOptions& o = m_opts;
+    std::vector<TPose2D> path{{0, 0, 0}};
+    const auto full = [&] { return o.max_steps > 0 && path.size() >= o.max_steps; };
+    if (!o.commands.empty())
+    {
+        for (const auto& c : o.commands)
+            for (unsigned i = 0; i < c.repeat && !full(); i++)
+                path.push_back(compose(path.back(),
+                                       c.turn ? TPose2D{0, 0, c.amount} : TPose2D{c.amount, 0, 0}));
+        return path;
+    }
+    std::vector<Vector2> wps = o.waypoints;
+    if (!o.waypoints_csv.empty())
+        for (const auto& p : csvPoints(resolvePath(o.waypoints_csv, o.base_dir))) wps.push_back(p);
+    // Bicycle model driven towards the current waypoint, steering rate- and angle-limited.
+    TPose2D x{0, 0, 0};
+    double steer = 0;
+    size_t target = 0;
+    unsigned loop = 0;
+    const size_t limit = o.max_steps > 0 ? o.max_steps : 1000000;
+    while (path.size() < limit)
+    {
+        for (unsigned c = 0; c < o.controls_per_step && loop < o.loops; c++)
+        {
+            const Vector2 d = wps[target] - Vector2(x.x, x.y);
+            if (d.norm() < o.waypoint_tolerance)
+            {
+                if (++target == wps.size()) target = 0, loop++;
+                continue;
+            }
+            const double want = wrapAngle(std::atan2(d.y(), d.x()) - x.phi);
+            const double maxChange = o.max_steer_rate * o.control_dt;
+            steer += std::clamp(wrapAngle(want - steer), -maxChange, maxChange);
+            steer = std::clamp(steer, -o.max_steer, o.max_steer);
+            const double ds = o.speed * o.control_dt;
+            x.x += ds * std::cos(x.phi + steer);
+            x.y += ds * std::sin(x.phi + steer);
+            x.phi = wrapAngle(x.phi + ds * std::sin(steer) / o.wheelbase);
+        }
+        path.push_back(x);
+        if (loop >= o.loops) return path;
+    }
+    if (o.max_steps == 0)
+        throw std::invalid_argument(
+            "INI [Simulator] waypoints: not all reached after " + std::to_string(limit) +
+            " steps (raise waypoint_tolerance or max_steer_deg, or set max_steps)");
+    return path;
+}
+
+CObservationBearingRange::Ptr Simulator::observeLandmarks(const TPose2D& x,
+                                                          mrpt::random::CRandomGenerator& rng) const
+{
+    const SimulatorOptions& o = m_opts;
+    auto obs = CObservationBearingRange::Create();
+    obs->sensorLabel = "LANDMARKS";
+    obs->minSensorDistance = static_cast<float>(o.min_range);
+    obs->maxSensorDistance = static_cast<float>(o.max_range);
+    obs->fieldOfView_yaw = static_cast<float>(o.field_of_view);
+    obs->fieldOfView_pitch = 0;
+    obs->sensorLocationOnRobot =
+        mrpt::poses::CPose3D(o.sensor_pose.x, o.sensor_pose.y, 0, o.sensor_pose.phi, 0, 0);
+    obs->sensor_std_range = static_cast<float>(o.std_range);
+    obs->sensor_std_yaw = static_cast<float>(o.std_bearing);
+    obs->validCovariances = false;
+    const TPose2D s = compose(x, o.sensor_pose);
+    const Vector2 origin(s.x, s.y);
+    for (size_t i = 0; i < m_landmarks.size(); i++)
+    {
+        const Vector2 z = predictMeasurement(x, o.sensor_pose, m_landmarks[i]).z;
+        if (z[0] < o.min_range || z[0] > o.max_range || std::abs(z[1]) > o.field_of_view / 2)
+            continue;
+        if (o.detection_probability < 1 && rng.drawUniform(0.0, 1.0) >= o.detection_probability)
+            continue;
+        if (o.occlusion_by_walls)
+        {
+            bool hidden = false;
+            for (const auto& w : m_walls)
+                if (const auto t = raySegment(origin, s.phi + z[1], w); t && *t < z[0])
+                    hidden = true;
+            if (hidden) continue;
+        }
+        CObservationBearingRange::TMeasurement m;
+        m.range = static_cast<float>(std::max(1e-3, z[0] + gaussian(rng, o.std_range)));
+        m.yaw = static_cast<float>(wrapAngle(z[1] + gaussian(rng, o.std_bearing)));
+        m.pitch = 0;
+        m.landmarkID = o.hide_landmark_ids ? -1 : static_cast<int32_t>(i + 1);
+        obs->sensedData.push_back(m);
+    }
+    return obs;
+}
+
+CObservation2DRangeScan::Ptr Simulator::scanLaser(const TPose2D& x,
+                                                  mrpt::random::CRandomGenerator& rng) const
+{
+    const SimulatorOptions& o = m_opts;
+    auto scan = CObservation2DRangeScan::Create();
+    scan->sensorLabel = "LASER";
+    scan->aperture = static_cast<float>(o.laser_field_of_view);
+    scan->rightToLeft = true;
+    scan->maxRange = static_cast<float>(o.laser_max_range);
+    scan->stdError = static_cast<float>(o.laser_std_range);
+    scan->sensorPose =
+        mrpt::poses::CPose3D(o.laser_pose.x, o.laser_pose.y, 0, o.laser_pose.phi, 0, 0);
+    scan->resizeScan(o.laser_beams);
+    const TPose2D l = compose(x, o.laser_pose);
+    const Vector2 origin(l.x, l.y);
+    // Only poles that a beam can reach.
+    std::vector<Vector2> near;
+    for (const auto& m : m_landmarks)
+        if ((m - origin).norm() <= o.laser_max_range + o.pole_radius) near.push_back(m);
+    for (unsigned i = 0; i < o.laser_beams; i++)
+    {
+        const double a =
+            l.phi - o.laser_field_of_view / 2 + o.laser_field_of_view * i / (o.laser_beams - 1);
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& w : m_walls)
+            if (const auto t = raySegment(origin, a, w)) best = std::min(best, *t);
+        if (o.pole_radius > 0)
+            for (const auto& m : near)
+                if (const auto t = rayCircle(origin, a, m, o.pole_radius))
+                    best = std::min(best, *t);
+        const bool valid = best <= o.laser_max_range;
+        const double r =
+            valid ? std::max(0.0, best + gaussian(rng, o.laser_std_range)) : o.laser_max_range;
+        scan->setScanRange(i, static_cast<float>(r));
+        scan->setScanRangeValidity(i, valid);
+    }
+    return scan;
+}
+
+Dataset Simulator::run() const
+{
+    const SimulatorOptions& o = m_opts;
+    mrpt::random::CRandomGenerator rng(o.random_seed);
+    Dataset d;
+    d.truePath = truePath();
+    for (size_t i = 0; i < m_landmarks.size(); i++)
+        d.landmarks.push_back(
+            {m_landmarks[i].x(), m_landmarks[i].y(), static_cast<int64_t>(i + 1)});
+    const double dt = o.commands.empty() ? o.control_dt * o.controls_per_step : o.command_dt;
+    const auto model = toMrpt(o.odometry);
+    for (size_t k = 0; k < d.truePath.size(); k++)
+    {
+        DatasetStep step;
+        step.time = k * dt;
+        // The odometry reading: drawn from the motion model around the true increment.
+        TPose2D reading{0, 0, 0};
+        if (k > 0)
+        {
+            const TPose2D truth = between(d.truePath[k - 1], d.truePath[k]);
+            mrpt::obs::CActionRobotMovement2D a;
+            a.computeFromOdometry(mrpt::poses::CPose2D(truth.x, truth.y, truth.phi), model);
+            reading = MotionModel(a, o.odometry).sample(rng);
+        }
+        step.action = odometryAction(reading, model, step.time);
+        step.frame = mrpt::obs::CSensoryFrame::Create();
+        auto obs = observeLandmarks(d.truePath[k], rng);
+        obs->timestamp = mrpt::Clock::fromDouble(step.time);
+        step.frame->insert(obs);
+        if (o.laser)
+        {
+            auto scan = scanLaser(d.truePath[k], rng);
+            scan->timestamp = obs->timestamp;
+            step.frame->insert(scan);
+        }
+        d.steps.push_back(step);
+    }
+    return d;
+}
+
+Dataset simulateToFiles(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir,
+                        const std::string& prefix, std::optional<uint32_t> seed)
+{
+    const std::string section = "Simulator";
+    if (!ini.sectionExists(section)) throw std::invalid_argument("INI has no [Simulator] section");
+    SimulatorOptions opts;
+    {
+        mrpt::config::CConfigFileMemory saved;
+        opts.saveToConfigFile(saved, section);
+        mrpt::config::CConfigFileMemory reparsed(saved.getContent());
+        detail::rejectUnknownKeys(ini, reparsed, section, "see the README's [Simulator] keys");
+    }
+    opts.loadFromConfigFile(ini, section);
+    opts.base_dir = iniDir;
+    if (seed) opts.random_seed = *seed;
+    const Dataset d = Simulator(opts).run();
+    writeDataset(d, prefix);
+
+    // PREFIX.ini: the options used (file paths relative to it) and a [SLAM_App] to replay it.
+    namespace fs = std::filesystem;
+    const fs::path outDir = fs::absolute(fs::path(prefix)).parent_path();
+    const auto relative = [&](const std::string& p)
+    {
+        if (p.empty()) return p;
+        return fs::relative(fs::absolute(resolvePath(p, iniDir)), outDir).string();
+    };
+    SimulatorOptions used = opts;
+    used.landmarks_csv = relative(opts.landmarks_csv);
+    used.waypoints_csv = relative(opts.waypoints_csv);
+    mrpt::config::CConfigFileMemory out;
+    used.saveToConfigFile(out, section);
+    const DatasetFiles files(prefix);
+    out.write("SLAM_App", "rawlog", fs::path(files.rawlog).filename().string());
+    out.write("SLAM_App", "ground_truth", fs::path(files.robotPath).filename().string());
+    std::ofstream f(prefix + ".ini");
+    f << "# Written by acslam-cli simulate: the configuration and seed of " << prefix << ".rawlog\n"
+      << out.getContent();
+    if (!f) throw std::runtime_error(prefix + ".ini: cannot write");
+    return d;
+}
+
+}  // namespace acslam
