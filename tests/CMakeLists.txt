@@ -8,6 +8,7 @@ add_executable(acslam_tests
   test_rawlog.cpp
   test_options.cpp
   test_simulator.cpp
+  test_ground_truth.cpp
   test_slam.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)

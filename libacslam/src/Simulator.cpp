@@ -266,6 +266,8 @@ void SimulatorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c
     readPose(c, s, "laser", laser_pose);
 
     random_seed = readUnsigned(c, s, "random_seed", random_seed);
+    start_time = readDouble(c, s, "start_time", start_time);
+    requireKey(start_time > 0, s, "start_time", start_time, "must be > 0");
 }
 
 void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
@@ -334,6 +336,7 @@ void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "laser_std_range", laser_std_range, "laser range noise std [m]");
     writePose(c, s, "laser", laser_pose, "laser");
     writeKey(c, s, "random_seed", random_seed, "seed of odometry, sensor and laser noise");
+    writeKey(c, s, "start_time", start_time, "timestamp of step 0 [s] (> 0)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -534,7 +537,7 @@ Dataset Simulator::run() const
     for (size_t k = 0; k < d.truePath.size(); k++)
     {
         DatasetStep step;
-        step.time = k * dt;
+        step.time = o.start_time + k * dt;
         // The odometry reading: drawn from the motion model around the true increment.
         TPose2D reading{0, 0, 0};
         if (k > 0)

@@ -116,6 +116,14 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
                            "yaw RMSE %.3f deg, ",
                            r.position_rmse_m, r.odometry_position_rmse_m, r.final_position_error_m,
                            r.yaw_rmse_deg);
+    if (!r.groundTruth.empty() && (r.evaluated_steps < r.steps.size() ||
+                                   cfg.run.ground_truth_alignment != GroundTruthAlignment::None))
+        n +=
+            std::snprintf(buf + n, sizeof(buf) - n, "(%zu of %zu steps with truth, alignment %s), ",
+                          r.evaluated_steps, r.steps.size(),
+                          mrpt::typemeta::TEnumType<GroundTruthAlignment>::value2name(
+                              cfg.run.ground_truth_alignment)
+                              .c_str());
     std::snprintf(buf + n, sizeof(buf) - n,
                   "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
                   r.mean_particles, r.filter_cpu_s);

@@ -71,6 +71,15 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
     using namespace detail;
     rawlog = c.read_string(s, "rawlog", rawlog);
     ground_truth = c.read_string(s, "ground_truth", ground_truth);
+    ground_truth_format = readEnum(c, s, "ground_truth_format", ground_truth_format);
+    ground_truth_alignment = readEnum(c, s, "ground_truth_alignment", ground_truth_alignment);
+    ground_truth_max_gap = readDouble(c, s, "ground_truth_max_gap", ground_truth_max_gap);
+    requireKey(ground_truth_max_gap > 0, s, "ground_truth_max_gap", ground_truth_max_gap,
+               "must be > 0");
+    ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
+    requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2, s,
+               "ground_truth_has_yaw", ground_truth_has_yaw,
+               "position-only truth needs ground_truth_alignment = SE2");
     random_seed = readUnsigned(c, s, "random_seed", random_seed);
     estimate = readEnum(c, s, "estimate", estimate);
 }
@@ -89,7 +98,15 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
     };
     writePath("rawlog", rawlog, "input rawlog (relative paths: to this INI's folder)");
     writePath("ground_truth", ground_truth,
-              "robot path, one row per step, MRPT format x y z yaw pitch roll (optional)");
+              "robot path: one row per step (x y z yaw pitch roll) or TUM (optional)");
+    writeKey(c, s, "ground_truth_format", ground_truth_format,
+             "Auto (TUM if the name ends in .tum) | RobotPath (a row per step) | TUM (by time)");
+    writeKey(c, s, "ground_truth_alignment", ground_truth_alignment,
+             "None (truth relative to its first step) | SE2 (fit the path onto it: GPS)");
+    writeKey(c, s, "ground_truth_max_gap", ground_truth_max_gap,
+             "TUM: steps between samples further apart are not evaluated [s]");
+    writeKey(c, s, "ground_truth_has_yaw", ground_truth_has_yaw,
+             "false: position-only truth (GPS), no yaw metrics");
     writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
     writeKey(c, s, "estimate", estimate,
              "BestParticle (heaviest particle, as the paper) | WeightedMean");
@@ -164,31 +181,14 @@ std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
     return out;
 }
 
-SlamResult runSlam(const SlamConfig& config)
+namespace
 {
-    if (config.run.rawlog.empty())
-        throw std::invalid_argument("no rawlog: give --rawlog or [SLAM_App] rawlog");
-    const Rawlog rawlog = readRawlog(config.run.rawlog);
-    std::vector<TPose2D> gt;
-    if (!config.run.ground_truth.empty())
-    {
-        gt = relativeToFirst(loadRobotPath(config.run.ground_truth));
-        if (gt.size() != rawlog.steps.size())
-            throw std::runtime_error(config.run.ground_truth + ": " + std::to_string(gt.size()) +
-                                     " ground-truth rows but " + rawlog.path + " has " +
-                                     std::to_string(rawlog.steps.size()) +
-                                     " steps (one row per step expected)");
-    }
-    return runSlam(config, rawlog, gt);
-}
-
-SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
-                   const std::vector<TPose2D>& groundTruth)
+/** The filter over every step: estimates, particle counts, CPU time and the final map. */
+SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
 {
     SlamResult r;
     r.config = config;
     r.layout = toString(rawlog.layout);
-    r.groundTruth = groundTruth;
     r.odometryPath = odometryPath(rawlog);
 
     FastSlamPdf pdf(config.pf.sampleSize);
@@ -198,8 +198,7 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
     pf.m_options = config.pf;
     pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
 
-    const bool haveGt = !groundTruth.empty();
-    double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0, sumParticles = 0;
+    double sumParticles = 0;
     r.min_particles = std::numeric_limits<size_t>::max();
     for (size_t k = 0; k < rawlog.steps.size(); k++)
     {
@@ -223,39 +222,162 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
         rec.particles = pdf.particlesCount();
         rec.ess = effectiveSampleSize(pdf.logWeights());
         rec.landmarks = pdf.bestParticle().landmarks.size();
-        if (haveGt)
-        {
-            const TPose2D& g = groundTruth[k];
-            rec.position_error_m = std::hypot(rec.pose.x - g.x, rec.pose.y - g.y);
-            rec.yaw_error_rad = wrapAngle(rec.pose.phi - g.phi);
-            sumE += *rec.position_error_m;
-            sumE2 += mrpt::square(*rec.position_error_m);
-            sumYaw2 += mrpt::square(*rec.yaw_error_rad);
-            sumOdo2 +=
-                mrpt::square(std::hypot(r.odometryPath[k].x - g.x, r.odometryPath[k].y - g.y));
-            r.max_position_error_m = std::max(r.max_position_error_m, *rec.position_error_m);
-        }
         r.filter_cpu_s += rec.cpu_s;
         sumParticles += rec.particles;
         r.min_particles = std::min(r.min_particles, rec.particles);
         r.max_particles = std::max(r.max_particles, rec.particles);
         r.steps.push_back(rec);
     }
-    const double n = static_cast<double>(r.steps.size());
-    r.mean_particles = sumParticles / n;
+    r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
     r.landmarks = pdf.bestParticle().landmarks;
-    if (haveGt)
+    r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
+    r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+    return r;
+}
+
+/** The configured ground truth at each step of `rawlog`, in the truth's own frame (relative to
+ * the first step unless aligned by SE2). */
+std::vector<std::optional<TPose2D>> truthAtSteps(const SlamRunOptions& o, const Rawlog& rawlog,
+                                                 std::string& format)
+{
+    const std::string& path = o.ground_truth;
+    const bool tum = o.ground_truth_format == GroundTruthFormat::TUM ||
+                     (o.ground_truth_format == GroundTruthFormat::Auto &&
+                      mrpt::system::extractFileExtension(path) == "tum");
+    format = tum ? "TUM" : "RobotPath";
+    const bool relative = o.ground_truth_alignment == GroundTruthAlignment::None;
+    std::vector<std::optional<TPose2D>> out;
+    if (!tum)
     {
-        r.position_rmse_m = std::sqrt(sumE2 / n);
-        r.mean_position_error_m = sumE / n;
-        r.final_position_error_m = *r.steps.back().position_error_m;
-        r.yaw_rmse_deg = mrpt::RAD2DEG(std::sqrt(sumYaw2 / n));
-        r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
+        auto gt = loadRobotPath(path);
+        if (gt.size() != rawlog.steps.size())
+            throw std::runtime_error(path + ": " + std::to_string(gt.size()) +
+                                     " ground-truth rows but " + rawlog.path + " has " +
+                                     std::to_string(rawlog.steps.size()) +
+                                     " steps (one row per step expected; a timestamped file "
+                                     "needs ground_truth_format = TUM)");
+        if (relative) gt = relativeToFirst(gt);
+        out.assign(gt.begin(), gt.end());
+        return out;
     }
-    else
+    std::vector<double> times;
+    for (const Step& s : rawlog.steps)
     {
-        r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
-        r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+        const double t = mrpt::Clock::toDouble(s.timestamp);
+        if (!(t > 0))
+            throw std::runtime_error(rawlog.path + ": entry " + std::to_string(s.entry) +
+                                     ": no timestamp, so TUM ground truth " + path +
+                                     " cannot be matched by time");
+        times.push_back(t);
+    }
+    out = interpolateAt(loadTum(path), times, o.ground_truth_max_gap);
+    if (relative)
+    {
+        if (!out.front())
+            throw std::runtime_error(path + ": no ground truth at the first step (time " +
+                                     std::to_string(times.front()) +
+                                     "); use ground_truth_alignment = SE2");
+        const TPose2D first = *out.front();
+        for (auto& p : out)
+            if (p) p = between(first, *p);
+    }
+    return out;
+}
+}  // namespace
+
+void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
+              GroundTruthAlignment alignment, bool hasYaw)
+{
+    if (truth.size() != r.steps.size())
+        throw std::invalid_argument("evaluate: " + std::to_string(truth.size()) +
+                                    " truth entries for " + std::to_string(r.steps.size()) +
+                                    " steps");
+    // The transform that takes a path onto the truth (identity without alignment).
+    const auto fit = [&](const auto& poseOf)
+    {
+        if (alignment == GroundTruthAlignment::None) return TPose2D{0, 0, 0};
+        std::vector<Vector2> a, b;
+        for (size_t k = 0; k < truth.size(); k++)
+            if (truth[k])
+            {
+                const TPose2D p = poseOf(k);
+                a.emplace_back(p.x, p.y);
+                b.emplace_back(truth[k]->x, truth[k]->y);
+            }
+        return fitSE2(a, b);
+    };
+    r.alignment = fit([&](size_t k) { return r.steps[k].pose; });
+    const TPose2D odoAlignment = fit([&](size_t k) { return r.odometryPath[k]; });
+
+    r.groundTruth.assign(truth.size(), std::nullopt);
+    double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0;
+    r.evaluated_steps = 0;
+    r.max_position_error_m = 0;
+    for (size_t k = 0; k < truth.size(); k++)
+    {
+        StepRecord& rec = r.steps[k];
+        rec.position_error_m.reset();
+        rec.yaw_error_rad.reset();
+        if (!truth[k]) continue;
+        // Truth in the estimates' frame; the odometry's error in its own best frame.
+        const TPose2D g = between(r.alignment, *truth[k]);
+        const TPose2D go = between(odoAlignment, *truth[k]);
+        r.groundTruth[k] = g;
+        rec.position_error_m = std::hypot(rec.pose.x - g.x, rec.pose.y - g.y);
+        sumE += *rec.position_error_m;
+        sumE2 += mrpt::square(*rec.position_error_m);
+        r.max_position_error_m = std::max(r.max_position_error_m, *rec.position_error_m);
+        r.final_position_error_m = *rec.position_error_m;
+        if (hasYaw)
+        {
+            rec.yaw_error_rad = wrapAngle(rec.pose.phi - g.phi);
+            sumYaw2 += mrpt::square(*rec.yaw_error_rad);
+        }
+        sumOdo2 += mrpt::square(std::hypot(r.odometryPath[k].x - go.x, r.odometryPath[k].y - go.y));
+        r.evaluated_steps++;
+    }
+    const double n = static_cast<double>(r.evaluated_steps);
+    if (r.evaluated_steps == 0)
+        throw std::runtime_error("ground truth covers none of the " +
+                                 std::to_string(r.steps.size()) + " steps");
+    r.position_rmse_m = std::sqrt(sumE2 / n);
+    r.mean_position_error_m = sumE / n;
+    r.yaw_rmse_deg = hasYaw ? mrpt::RAD2DEG(std::sqrt(sumYaw2 / n)) : kNaN;
+    r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
+}
+
+SlamResult runSlam(const SlamConfig& config)
+{
+    if (config.run.rawlog.empty())
+        throw std::invalid_argument("no rawlog: give --rawlog or [SLAM_App] rawlog");
+    const Rawlog rawlog = readRawlog(config.run.rawlog);
+    std::vector<std::optional<TPose2D>> truth;
+    std::string format;
+    if (!config.run.ground_truth.empty()) truth = truthAtSteps(config.run, rawlog, format);
+    SlamResult r = runFilter(config, rawlog);
+    if (!truth.empty())
+    {
+        r.ground_truth_format = format;
+        try
+        {
+            evaluate(r, truth, config.run.ground_truth_alignment, config.run.ground_truth_has_yaw);
+        }
+        catch (const std::exception& e)
+        {
+            throw std::runtime_error(config.run.ground_truth + ": " + e.what());
+        }
+    }
+    return r;
+}
+
+SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
+                   const std::vector<TPose2D>& groundTruth)
+{
+    SlamResult r = runFilter(config, rawlog);
+    if (!groundTruth.empty())
+    {
+        r.ground_truth_format = "RobotPath";
+        evaluate(r, {groundTruth.begin(), groundTruth.end()}, GroundTruthAlignment::None, true);
     }
     return r;
 }
@@ -290,6 +412,13 @@ std::string metricsJson(const SlamResult& r)
         {"rawlog", quoted(r.config.run.rawlog)},
         {"rawlog_layout", quoted(r.layout)},
         {"ground_truth", quoted(r.config.run.ground_truth)},
+        {"ground_truth_format", quoted(r.ground_truth_format)},
+        {"ground_truth_alignment",
+         quoted(TEnumType<GroundTruthAlignment>::value2name(r.config.run.ground_truth_alignment))},
+        {"evaluated_steps", std::to_string(r.evaluated_steps)},
+        {"alignment_x_m", num(r.alignment.x)},
+        {"alignment_y_m", num(r.alignment.y)},
+        {"alignment_yaw_deg", num(mrpt::RAD2DEG(r.alignment.phi))},
         {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.run.estimate))},
         {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
         {"steps", std::to_string(r.steps.size())},

@@ -103,6 +103,7 @@ struct SimulatorOptions : public mrpt::config::CLoadableOptions
     TPose2D laser_pose{0, 0, 0};        //!< on the robot
 
     uint32_t random_seed = 1;  //!< seed of odometry, sensor and laser noise
+    double start_time = 1.0;   //!< [s] timestamp of step 0 (MRPT reads 0 as "no timestamp")
 
     /** Relative CSV paths are resolved against this folder (the INI's). */
     std::string base_dir = ".";

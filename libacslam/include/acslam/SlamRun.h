@@ -6,6 +6,7 @@
 #pragma once
 
 #include <acslam/FastSlamPdf.h>
+#include <acslam/GroundTruth.h>
 #include <acslam/RawlogReader.h>
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFileBase.h>
@@ -31,8 +32,12 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     void saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const override;
 
     std::string rawlog;        //!< input rawlog
-    std::string ground_truth;  //!< robot path, one row per step (optional)
-    uint32_t random_seed = 1;  //!< seed of the filter's random stream
+    std::string ground_truth;  //!< robot path, per step or timestamped (optional)
+    GroundTruthFormat ground_truth_format = GroundTruthFormat::Auto;
+    GroundTruthAlignment ground_truth_alignment = GroundTruthAlignment::None;
+    double ground_truth_max_gap = 1.0;  //!< [s] TUM: no truth between samples further apart
+    bool ground_truth_has_yaw = true;   //!< false: position only (GPS)
+    uint32_t random_seed = 1;           //!< seed of the filter's random stream
     PoseEstimate estimate = PoseEstimate::BestParticle;
 };
 
@@ -73,8 +78,13 @@ struct SlamResult
     SlamConfig config;
     std::string layout;
     std::vector<StepRecord> steps;
-    std::vector<Landmark> landmarks;    //!< best particle's map after the last step
-    std::vector<TPose2D> groundTruth;   //!< relative to its first pose; empty if none given
+    std::vector<Landmark> landmarks;  //!< best particle's map after the last step
+    /** Truth at each step in the estimates' frame (after alignment); empty if none given,
+     * nothing at steps without truth. */
+    std::vector<std::optional<TPose2D>> groundTruth;
+    std::string ground_truth_format;    //!< RobotPath | TUM (resolved), or empty
+    size_t evaluated_steps = 0;         //!< steps with truth
+    TPose2D alignment{0, 0, 0};         //!< SE2: estimate frame -> truth frame
     std::vector<TPose2D> odometryPath;  //!< dead reckoning from the odometry means
 
     // Metrics (NaN where ground truth is missing)
@@ -88,9 +98,18 @@ struct SlamResult
  * std::invalid_argument with a message naming the file, entry or key on bad input. */
 SlamResult runSlam(const SlamConfig& config);
 
-/** Runs over an already loaded rawlog (ground truth as given, already relative). */
+/** Runs over an already loaded rawlog (ground truth one pose per step, already relative to
+ * the first, or empty). */
 SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
                    const std::vector<TPose2D>& groundTruth);
+
+/** Fills the error metrics of `r` (and its groundTruth, evaluated_steps, alignment) against
+ * `truth`, one entry per step in the truth's frame (nothing: not evaluated). With
+ * GroundTruthAlignment::None the truth must already be in the filter's frame; with SE2 the
+ * estimated path (and, separately, the odometry path) is fitted onto it first. Without yaw,
+ * yaw metrics are NaN. */
+void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
+              GroundTruthAlignment alignment, bool hasYaw);
 
 /** Writes trajectory.tum, landmarks.txt, steps.csv, metrics.json and config.ini into `dir`
  * (created if missing). */
