@@ -64,7 +64,9 @@ TEST_CASE("kf-slam_demo: ACSLAM and CESLAM without IDs stay near MRPT's EKF-SLAM
     requireDemoDataset();
     const Rawlog log = readRawlog(kDemoRawlog);
     const auto gt = relativeToFirst(loadRobotPath(kDemoGroundTruth));
-    const double ekf = rmse(runMrptEkfSlam(log).path, gt);  // with IDs, as MRPT's demo runs
+    EkfSlamOptions withIds;  // as MRPT's demo runs
+    withIds.hide_landmark_ids = false;
+    const double ekf = rmse(runMrptEkfSlam(log, withIds).path, gt);
     const double odometry = rmse(odometryPath(log), gt);
     INFO("EKF-SLAM RMSE " << ekf << " m, odometry " << odometry << " m");
     CHECK(ekf < 0.01);

@@ -68,10 +68,25 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
         auto frame = options.hide_landmark_ids ? withoutIds(*s.frame) : s.frame;
         const double t0 = detail::threadCpuSeconds();
         ekf.processActionObservation(action, frame);
-        run.filter_cpu_s += detail::threadCpuSeconds() - t0;
+        run.step_cpu_s.push_back(detail::threadCpuSeconds() - t0);
+        run.filter_cpu_s += run.step_cpu_s.back();
         mrpt::poses::CPosePDFGaussian pose;
         ekf.getCurrentRobotPose(pose);
         run.path.push_back({pose.mean.x(), pose.mean.y(), pose.mean.phi()});
+    }
+    mrpt::poses::CPosePDFGaussian pose;
+    std::vector<mrpt::math::TPoint2D> points;
+    std::map<unsigned int, mrpt::maps::CLandmark::TLandmarkID> ids;
+    mrpt::math::CVectorDouble state;
+    mrpt::math::CMatrixDouble cov;
+    ekf.getCurrentState(pose, points, ids, state, cov);
+    for (size_t i = 0; i < points.size(); i++)
+    {
+        Landmark l;
+        l.mean = {points[i].x, points[i].y};
+        const size_t j = 3 + 2 * i;  // state: robot (x, y, phi), then (x, y) per landmark
+        l.cov << cov(j, j), cov(j, j + 1), cov(j + 1, j), cov(j + 1, j + 1);
+        run.landmarks.push_back(l);
     }
     return run;
 }

@@ -103,7 +103,7 @@ std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
 
 std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
 {
-    const std::string algo = mrpt::typemeta::TEnumType<Algorithm>::value2name(cfg.slam.algorithm);
+    const std::string algo = cfg.methodName();
     char buf[512];
     int n = std::snprintf(buf, sizeof(buf), "%s on %s (%zu steps, seed %u): ", algo.c_str(),
                           mrpt::system::extractFileName(cfg.run.rawlog).c_str(), r.steps.size(),
@@ -140,8 +140,10 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
                                     "robot-path ground truth (overrides [SLAM_App] ground_truth)",
                                     false, "", "FILE", cmd);
     TCLAP::ValueArg<std::string> algorithm(
-        "", "algorithm", "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM])", false,
-        "", "NAME", cmd);
+        "", "algorithm",
+        "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
+        "EKF-SLAM, options in [MRPT_EKF])",
+        false, "", "NAME", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
                                       "N", cmd);
     TCLAP::ValueArg<std::string> out("", "out", "output directory", false, "", "DIR", cmd);
@@ -160,7 +162,13 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     IniFile f = loadIni(ini.getValue());
     if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
     if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
-    if (algorithm.isSet()) f.content.write("FastSLAM", "algorithm", algorithm.getValue());
+    if (algorithm.isSet() && algorithm.getValue() == "MRPT_EKF")
+        f.content.write("SLAM_App", "method", "MRPT_EKF");
+    else if (algorithm.isSet())
+    {
+        f.content.write("SLAM_App", "method", "FastSLAM");
+        f.content.write("FastSLAM", "algorithm", algorithm.getValue());
+    }
     if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
     return [cfg, outDir = out.getValue()](std::ostream& o)
@@ -209,7 +217,8 @@ std::string SlamApp::usage()
            "\n"
            "Usage:\n"
            "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
-           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM] [--seed N] --out DIR\n"
+           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF] [--seed N]\n"
+           "                 --out DIR\n"
            "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
            "      metrics.json and config.ini into DIR and prints the accuracy.\n"
            "  acslam-cli run --dump-defaults\n"

@@ -32,6 +32,7 @@ namespace
 constexpr const char* kRunSection = "SLAM_App";
 constexpr const char* kPfSection = "PF_options";
 constexpr const char* kSlamSection = "FastSLAM";
+constexpr const char* kEkfSection = "MRPT_EKF";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string resolve(const std::string& path, const std::string& baseDir)
@@ -81,6 +82,7 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                "ground_truth_has_yaw", ground_truth_has_yaw,
                "position-only truth needs ground_truth_alignment = SE2");
     random_seed = readUnsigned(c, s, "random_seed", random_seed);
+    method = readEnum(c, s, "method", method);
     estimate = readEnum(c, s, "estimate", estimate);
 }
 
@@ -108,6 +110,8 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
     writeKey(c, s, "ground_truth_has_yaw", ground_truth_has_yaw,
              "false: position-only truth (GPS), no yaw metrics");
     writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
+    writeKey(c, s, "method", method,
+             "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])");
     writeKey(c, s, "estimate", estimate,
              "BestParticle (heaviest particle, as the paper) | WeightedMean");
 }
@@ -125,7 +129,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     mrpt::config::CConfigFileMemory saved;
     cfg.saveToIni(saved);
     mrpt::config::CConfigFileMemory reparsed(saved.getContent());
-    for (const char* s : {kRunSection, kPfSection, kSlamSection})
+    for (const char* s : {kRunSection, kPfSection, kSlamSection, kEkfSection})
         detail::rejectUnknownKeys(ini, reparsed, s, "see acslam-cli run --dump-defaults");
 
     cfg.run.loadFromConfigFile(ini, kRunSection);
@@ -133,6 +137,18 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.run.ground_truth = resolve(cfg.run.ground_truth, baseDir);
     loadPfOptions(cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
+    {
+        using namespace detail;
+        const std::string s = kEkfSection;
+        auto& e = cfg.ekf;
+        e.hide_landmark_ids = readBool(ini, s, "hide_landmark_ids", e.hide_landmark_ids);
+        e.use_jcbb = readBool(ini, s, "use_jcbb", e.use_jcbb);
+        e.std_range = readDouble(ini, s, "std_range", e.std_range);
+        requireKey(e.std_range >= 0, s, "std_range", e.std_range, "must be >= 0");
+        e.std_bearing = readDegrees(ini, s, "std_bearing_deg", e.std_bearing);
+        requireKey(e.std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(e.std_bearing),
+                   "must be >= 0");
+    }
     if (cfg.slam.algorithm == Algorithm::ACSLAM)
         detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
                                cfg.pf.sampleSize <= cfg.slam.max_particles,
@@ -162,6 +178,23 @@ void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
                  "particles (ACSLAM: the initial count, within min/max_particles)");
     }
     slam.saveToConfigFile(ini, kSlamSection);
+    {
+        using namespace detail;
+        const std::string s = kEkfSection;
+        writeKey(ini, s, "hide_landmark_ids", ekf.hide_landmark_ids,
+                 "true: landmarkID = -1, the EKF associates by itself");
+        writeKey(ini, s, "use_jcbb", ekf.use_jcbb,
+                 "data association: JCBB (true) or nearest neighbour (false)");
+        writeKey(ini, s, "std_range", ekf.std_range, "sensor range noise [m] (0: from the rawlog)");
+        writeDegrees(ini, s, "std_bearing_deg", ekf.std_bearing,
+                     "sensor bearing noise [deg] (0: from the rawlog)");
+    }
+}
+
+std::string SlamConfig::methodName() const
+{
+    if (run.method == Method::MRPT_EKF) return "MRPT_EKF";
+    return mrpt::typemeta::TEnumType<Algorithm>::value2name(slam.algorithm);
 }
 
 std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
@@ -183,9 +216,43 @@ std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
 
 namespace
 {
+/** Error metrics not yet computed. */
+void clearMetrics(SlamResult& r)
+{
+    r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
+    r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+}
+
+/** MRPT's EKF-SLAM over every step. */
+SlamResult runEkf(const SlamConfig& config, const Rawlog& rawlog)
+{
+    SlamResult r;
+    r.config = config;
+    r.layout = toString(rawlog.layout);
+    r.odometryPath = odometryPath(rawlog);
+    const BaselineRun b = runMrptEkfSlam(rawlog, config.ekf);
+    for (size_t k = 0; k < b.path.size(); k++)
+    {
+        StepRecord rec;
+        rec.pose = b.path[k];
+        rec.cpu_s = b.step_cpu_s[k];
+        const double t = mrpt::Clock::toDouble(rawlog.steps[k].timestamp);
+        rec.time = t > 0 ? t : static_cast<double>(k);
+        rec.particles = 1;
+        rec.ess = 1;
+        r.steps.push_back(rec);
+    }
+    r.landmarks = b.landmarks;
+    r.filter_cpu_s = b.filter_cpu_s;
+    r.mean_particles = 1, r.min_particles = r.max_particles = 1;
+    clearMetrics(r);
+    return r;
+}
+
 /** The filter over every step: estimates, particle counts, CPU time and the final map. */
 SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
 {
+    if (config.run.method == Method::MRPT_EKF) return runEkf(config, rawlog);
     SlamResult r;
     r.config = config;
     r.layout = toString(rawlog.layout);
@@ -230,8 +297,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     }
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
     r.landmarks = pdf.bestParticle().landmarks;
-    r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
-    r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+    clearMetrics(r);
     return r;
 }
 
@@ -407,7 +473,7 @@ std::string metricsJson(const SlamResult& r)
 {
     using mrpt::typemeta::TEnumType;
     const std::vector<std::pair<std::string, std::string>> kv = {
-        {"algorithm", quoted(TEnumType<Algorithm>::value2name(r.config.slam.algorithm))},
+        {"algorithm", quoted(r.config.methodName())},
         {"seed", std::to_string(r.config.run.random_seed)},
         {"rawlog", quoted(r.config.run.rawlog)},
         {"rawlog_layout", quoted(r.layout)},

@@ -7,6 +7,7 @@
 
 #include <acslam/FastSlamPdf.h>
 #include <acslam/GroundTruth.h>
+#include <acslam/MrptBaselines.h>
 #include <acslam/RawlogReader.h>
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFileBase.h>
@@ -24,6 +25,13 @@ enum class PoseEstimate
     WeightedMean   //!< the weighted mean of all particles
 };
 
+/** What a run runs. */
+enum class Method
+{
+    FastSLAM,  //!< acslam's particle filter, algorithm from [FastSLAM] algorithm
+    MRPT_EKF   //!< MRPT's CRangeBearingKFSLAM2D, options from [MRPT_EKF]
+};
+
 /** Options of a run, INI section [SLAM_App]. Relative paths are resolved against the INI
  * file's directory (`baseDir`). */
 struct SlamRunOptions : public mrpt::config::CLoadableOptions
@@ -38,6 +46,7 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     double ground_truth_max_gap = 1.0;  //!< [s] TUM: no truth between samples further apart
     bool ground_truth_has_yaw = true;   //!< false: position only (GPS)
     uint32_t random_seed = 1;           //!< seed of the filter's random stream
+    Method method = Method::FastSLAM;   //!< what runs
     PoseEstimate estimate = PoseEstimate::BestParticle;
 };
 
@@ -50,12 +59,17 @@ struct SlamConfig
     SlamRunOptions run;
     mrpt::bayes::CParticleFilter::TParticleFilterOptions pf;
     FastSlamPdf::TOptions slam;
+    EkfSlamOptions ekf;
 
-    /** Loads [SLAM_App], [PF_options] and [FastSLAM] from `ini`, resolving relative paths
-     * against `baseDir`. A key in one of these sections that none of them knows is an error. */
+    /** The method's name: the [FastSLAM] algorithm, or MRPT_EKF. */
+    std::string methodName() const;
+
+    /** Loads [SLAM_App], [PF_options], [FastSLAM] and [MRPT_EKF] from `ini`, resolving relative
+     * paths against `baseDir`. A key in one of these sections that none of them knows is an error.
+     */
     static SlamConfig fromIni(const mrpt::config::CConfigFileBase& ini,
                               const std::string& baseDir = ".");
-    /** Writes all three sections, every key commented with its meaning and units. */
+    /** Writes all four sections, every key commented with its meaning and units. */
     void saveToIni(mrpt::config::CConfigFileBase& ini) const;
 };
 
@@ -122,6 +136,11 @@ std::string metricsJson(const SlamResult& result);
 std::vector<TPose2D> odometryPath(const Rawlog& rawlog);
 
 }  // namespace acslam
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Method)
+MRPT_FILL_ENUM_CUSTOM_NAME(Method::FastSLAM, "FastSLAM");
+MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_EKF, "MRPT_EKF");
+MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PoseEstimate)
 MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::BestParticle, "BestParticle");
