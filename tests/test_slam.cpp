@@ -218,3 +218,25 @@ TEST_CASE("acslam-cli run --dump-defaults is a loadable INI", "[cli]")
     CHECK(c.slam.max_particles == 20);
     CHECK(contains(out.str(), "association_threshold"));
 }
+
+TEST_CASE("acslam-cli run --algorithm MRPT_EKF: MRPT's EKF-SLAM through the same run", "[cli]")
+{
+    const std::string dir = tempDir("cli_ekf");
+    std::string err;
+    REQUIRE(cli({"run", "--ini", std::string(ACSLAM_SOURCE_DIR) + "/ini/paper-world.ini",
+                 "--algorithm", "MRPT_EKF", "--out", dir},
+                err) == 0);
+    const std::string metrics = slurp(dir + "/metrics.json");
+    CHECK(contains(metrics, "\"algorithm\": \"MRPT_EKF\""));
+    CHECK(contains(metrics, "\"steps\": 101"));
+    // The EKF (IDs hidden: its own nearest-neighbour association) beats dead reckoning.
+    const auto value = [&](const std::string& key)
+    {
+        const auto at = metrics.find("\"" + key + "\": ");
+        REQUIRE(at != std::string::npos);
+        return std::stod(metrics.substr(at + key.size() + 4));
+    };
+    CHECK(value("position_rmse_m") < 0.5 * value("odometry_position_rmse_m"));
+    CHECK(value("landmarks_estimated") >= 100);
+    CHECK(contains(slurp(dir + "/config.ini"), "[MRPT_EKF]"));
+}
