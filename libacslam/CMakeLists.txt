@@ -8,6 +8,7 @@ add_library(acslam
   src/RawlogReader.cpp
   src/GroundTruth.cpp
   src/Dataset.cpp
+  src/Importers.cpp
   src/Simulator.cpp
   src/MrptBaselines.cpp
   src/SlamRun.cpp

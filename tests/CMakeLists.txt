@@ -10,6 +10,7 @@ add_executable(acslam_tests
   test_simulator.cpp
   test_ground_truth.cpp
   test_slam.cpp
+  test_importers.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 /** @file SlamApp.cpp
  * @brief Command-line parsing and dispatch of acslam-cli.
  */
+#include <acslam/Importers.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
 #include <acslam/SlamRun.h>
@@ -10,6 +11,7 @@
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/system/filesystem.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -179,6 +181,17 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     };
 }
 
+/** Count of the bearing-range measurements in a dataset. */
+size_t measurementsIn(const Dataset& d)
+{
+    size_t n = 0;
+    for (const auto& step : d.steps)
+        if (const auto obs =
+                step.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+            n += obs->sensedData.size();
+    return n;
+}
+
 std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli simulate: write a simulated rawlog and its ground truth", ' ',
@@ -198,13 +211,103 @@ std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* ar
     {
         const mrpt::config::CConfigFileMemory content(text);
         const Dataset d = simulateToFiles(content, dir, prefix, s);
-        size_t measurements = 0;
-        for (const auto& step : d.steps)
-            if (const auto obs =
-                    step.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
-                measurements += obs->sensedData.size();
         o << "simulated " << d.steps.size() << " steps, " << d.landmarks.size() << " landmarks, "
-          << measurements << " landmark measurements: " << prefix << ".rawlog\n";
+          << measurementsIn(d) << " landmark measurements: " << prefix << ".rawlog\n";
+    };
+}
+
+/** Writes rows of `x y yaw` (or `x y id` for landmarks) to a text file. */
+void writeRows(const std::string& path, const std::string& header,
+               const std::vector<std::array<double, 3>>& rows)
+{
+    std::ofstream f(path);
+    f << header << "\n";
+    f.precision(10);
+    for (const auto& r : rows) f << r[0] << " " << r[1] << " " << r[2] << "\n";
+    if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv)
+{
+    const std::string kind = argc >= 3 ? argv[2] : "";
+    if (kind != "victoria-park" && kind != "mrclam")
+        throw std::invalid_argument(
+            "import: give victoria-park or mrclam (try acslam-cli import "
+            "victoria-park --help)");
+    TCLAP::CmdLine cmd("acslam-cli import " + kind + ": raw dataset to rawlog + ground truth", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> dir("", "dir", "folder of the raw dataset files", true, "", "DIR",
+                                     cmd);
+    TCLAP::ValueArg<std::string> out(
+        "", "out", "output prefix: PREFIX.rawlog and PREFIX_*.txt / .tum", true, "", "PREFIX", cmd);
+    TCLAP::ValueArg<double> stdRange("", "std-range", "range noise written [m]", false, 0, "M",
+                                     cmd);
+    TCLAP::ValueArg<double> stdBearing("", "std-bearing-deg", "bearing noise written [deg]", false,
+                                       0, "DEG", cmd);
+    TCLAP::ValueArg<int> robot("", "robot", "mrclam: robot 1..5", false, 1, "N", cmd);
+    TCLAP::SwitchArg hideIds("", "hide-ids", "mrclam: write landmarkID = -1", cmd);
+    TCLAP::SwitchArg clutter("", "robots-as-clutter",
+                             "mrclam: keep measurements of other robots (landmarkID = -1)", cmd);
+    TCLAP::ValueArg<std::string> unknown("", "unknown-barcodes",
+                                         "mrclam: Error | Drop | Clutter (default Drop)", false,
+                                         "Drop", "POLICY", cmd);
+    TCLAP::ValueArg<double> delay("", "odometry-delay", "mrclam: added to odometry times [s]",
+                                  false, 0, "S", cmd);
+    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
+    {
+        if (a.isSet() && !(a.getValue() > 0))
+            throw std::invalid_argument(std::string(name) + ": must be > 0");
+    };
+    positive(stdRange, "--std-range");
+    positive(stdBearing, "--std-bearing-deg");
+    const std::string prefix = out.getValue();
+    if (kind == "victoria-park")
+    {
+        VictoriaParkImportOptions o;
+        o.dir = dir.getValue();
+        if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
+        if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
+        return [o, prefix](std::ostream& os)
+        {
+            const VictoriaParkImport im = importVictoriaPark(o);
+            writeDataset(im.dataset, prefix);
+            std::vector<std::array<double, 3>> poses, lms;
+            for (const auto& p : im.isam2Poses) poses.push_back({p.x, p.y, p.phi});
+            for (const auto& l : im.isam2Landmarks)
+                lms.push_back({l.x, l.y, static_cast<double>(l.id)});
+            writeRows(prefix + "_isam2_robot_path.txt",
+                      "% iSAM2 reference solution (not a measurement): x y yaw, no timestamps",
+                      poses);
+            writeRows(prefix + "_isam2_landmarks.txt", "% iSAM2 reference landmarks: x y ID", lms);
+            os << "imported " << im.scans << " scans (" << im.scansWithoutDetections
+               << " without detections), " << im.detections << " tree detections ("
+               << im.detectionsBeyondMaxRange << " beyond the maximum range dropped): " << prefix
+               << ".rawlog, " << prefix << "_gps.tum\n";
+        };
+    }
+    MrclamImportOptions o;
+    o.dir = dir.getValue();
+    o.robot = robot.getValue();
+    o.hide_ids = hideIds.getValue();
+    o.robots_as_clutter = clutter.getValue();
+    if (!mrpt::typemeta::TEnumType<UnknownBarcodePolicy>::getBimap().inverse(unknown.getValue(),
+                                                                             o.unknown_barcodes))
+        throw std::invalid_argument("--unknown-barcodes " + unknown.getValue() +
+                                    ": not Error, Drop or Clutter");
+    o.odometry_delay_s = delay.getValue();
+    if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
+    if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
+    return [o, prefix](std::ostream& os)
+    {
+        const MrclamImport im = importMrclam(o);
+        writeDataset(im.dataset, prefix);
+        for (const auto& w : im.warnings) os << "warning: " << w << "\n";
+        os << "imported robot " << o.robot << ": " << im.dataset.steps.size() << " steps, "
+           << im.landmarkMeasurements << " landmark measurements, " << im.robotMeasurements
+           << " of robots (" << (o.robots_as_clutter ? "kept as clutter" : "dropped") << "), "
+           << im.unknownBarcodes << " unknown barcodes, " << im.outsideSensorLimits
+           << " outside the sensor limits: " << prefix << ".rawlog\n";
     };
 }
 }  // namespace
@@ -225,6 +328,9 @@ std::string SlamApp::usage()
            "      Prints a commented INI with every option and its default.\n"
            "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"
            "      Simulates [Simulator] of FILE: PREFIX.rawlog, PREFIX.ini and ground truth.\n"
+           "  acslam-cli import victoria-park --dir DIR --out PREFIX\n"
+           "  acslam-cli import mrclam --dir DIR [--robot N] [--hide-ids] --out PREFIX\n"
+           "      Converts a raw dataset (../shared/datasets) to PREFIX.rawlog + ground truth.\n"
            "  acslam-cli COMMAND --help\n"
            "      Options of one command.\n";
 }
@@ -239,6 +345,8 @@ void SlamApp::initialize(int argc, const char* const* argv)
         m_job = parseRun(argc, argv);
     else if (command == "simulate")
         m_job = parseSimulate(argc, argv);
+    else if (command == "import")
+        m_job = parseImport(argc, argv);
     else
         throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
 }

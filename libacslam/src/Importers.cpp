@@ -1,0 +1,603 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Importers.cpp
+ * @brief Victoria Park and UTIAS MRCLAM raw files to acslam Datasets.
+ */
+#include <acslam/Importers.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/system/datetime.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "detail/text_rows.h"
+
+namespace acslam
+{
+using mrpt::obs::CObservationBearingRange;
+
+MotionModelParameters victoriaParkMotionModel()
+{
+    MotionModelParameters m;
+    m.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+    m.gaussianModel.a1 = 0.1;                        // [m/m]
+    m.gaussianModel.a2 = mrpt::RAD2DEG(0.001);       // [m/rad] (MRPT's default)
+    m.gaussianModel.a3 = mrpt::DEG2RAD(1.5);         // [rad/m]
+    m.gaussianModel.a4 = 0.05;                       // [rad/rad] (MRPT's default)
+    m.gaussianModel.minStdXY = 0.01;                 // [m] (MRPT's default)
+    m.gaussianModel.minStdPHI = mrpt::DEG2RAD(0.2);  // [rad] (MRPT's default)
+    return m;
+}
+
+MotionModelParameters mrclamMotionModel()
+{
+    MotionModelParameters m;
+    m.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+    m.gaussianModel.a1 = 0.05;          // [m/m]
+    m.gaussianModel.a2 = 0.035;         // [m/rad]
+    m.gaussianModel.a3 = 0.37;          // [rad/m]
+    m.gaussianModel.a4 = 0.6;           // [rad/rad]
+    m.gaussianModel.minStdXY = 0.001;   // [m]
+    m.gaussianModel.minStdPHI = 0.002;  // [rad]
+    return m;
+}
+
+namespace
+{
+std::string at(const std::string& path, size_t line)
+{
+    return path + ":" + std::to_string(line) + ": ";
+}
+
+std::string number(double x)
+{
+    std::ostringstream o;
+    o.precision(15);
+    o << x;
+    return o.str();
+}
+
+std::string inDir(const std::string& dir, const std::string& name)
+{
+    if (dir.empty() || dir.back() == '/') return dir + name;
+    return dir + "/" + name;
+}
+
+void requireColumns(const std::vector<double>& v, size_t n, const char* names,
+                    const std::string& path, size_t line)
+{
+    if (v.size() != n)
+        throw std::runtime_error(at(path, line) + "expected " + std::to_string(n) + " columns (" +
+                                 names + "), found " + std::to_string(v.size()));
+}
+
+/** The header of a CSV must name `n` columns (forEachRow skips it unchecked). */
+void requireCsvHeader(const std::string& path, size_t n, const char* names)
+{
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error(path + ": no such file");
+    std::string line;
+    for (size_t lineNo = 1; std::getline(f, line); lineNo++)
+    {
+        const auto first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '%' || line[first] == '#') continue;
+        const size_t found = std::count(line.begin(), line.end(), ',') + 1;
+        char* end = nullptr;
+        std::strtod(line.c_str() + first, &end);
+        if (end != line.c_str() + first)
+            throw std::runtime_error(at(path, lineNo) + "expected a header line (" + names +
+                                     "), found numbers");
+        if (found != n)
+            throw std::runtime_error(at(path, lineNo) + "header has " + std::to_string(found) +
+                                     " columns, expected " + std::to_string(n) + " (" + names +
+                                     ")");
+        return;
+    }
+    throw std::runtime_error(path + ": empty file");
+}
+
+/** A value that must be a whole number in [lo, hi]. */
+long long integerIn(double x, long long lo, long long hi, const char* what, const std::string& path,
+                    size_t line)
+{
+    if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
+        throw std::runtime_error(at(path, line) + what + " " + number(x) +
+                                 " is not an integer in " + std::to_string(lo) + ".." +
+                                 std::to_string(hi));
+    return static_cast<long long>(x);
+}
+
+void requireIncreasing(double previous, double t, bool strictly, const std::string& path,
+                       size_t line)
+{
+    if (strictly ? !(t > previous) : !(t >= previous))
+        throw std::runtime_error(at(path, line) + "time " + number(t) +
+                                 (strictly ? " does not increase" : " goes backwards") +
+                                 " (previous " + number(previous) + ")");
+}
+
+void requireOption(bool ok, const std::string& what)
+{
+    if (!ok) throw std::invalid_argument(what);
+}
+
+/** Exact motion of a unicycle at speed v [m/s] and yaw rate w [rad/s] for dt [s]. */
+TPose2D unicycleArc(double v, double w, double dt)
+{
+    const double d = v * dt, th = w * dt;
+    if (std::abs(th) < 1e-6)  // series of sin(th)/th and (1 - cos th)/th
+        return {d * (1 - th * th / 6), d * th / 2 * (1 - th * th / 12), th};
+    return {d * std::sin(th) / th, d * (1 - std::cos(th)) / th, th};
+}
+
+/** Integrates odometry held constant from each sample's time to the next one's (zero motion
+ * before the first sample; the last one holds on). Times must not decrease; of equal times the
+ * later sample wins. Calls must move forward in time. */
+class PiecewiseOdometry
+{
+public:
+    explicit PiecewiseOdometry(const std::vector<double>& times) : m_times(times) {}
+
+    /** Increment from `from` to `to` in the frame at `from`; piece(k, dt) is the increment of
+     * sample k held for dt. */
+    template <typename Piece>
+    TPose2D increment(double from, double to, Piece piece)
+    {
+        TPose2D acc{0, 0, 0};
+        double t = from;
+        while (t < to)
+        {
+            while (m_next < m_times.size() && m_times[m_next] <= t) m_next++;
+            const double end = m_next < m_times.size() ? std::min(m_times[m_next], to) : to;
+            if (m_next > 0) acc = compose(acc, piece(m_next - 1, end - t));
+            t = end;
+        }
+        return acc;
+    }
+
+private:
+    const std::vector<double>& m_times;
+    size_t m_next = 0;  //!< first sample after the current time
+};
+
+/** A frame with one bearing-range observation stamped `time` [s]. */
+struct Frame
+{
+    mrpt::obs::CSensoryFrame::Ptr frame;
+    CObservationBearingRange::Ptr obs;
+};
+Frame makeFrame(double time, const std::string& label, double stdRange, double stdBearing,
+                double maxRange, double fov)
+{
+    Frame f;
+    f.obs = CObservationBearingRange::Create();
+    f.obs->sensorLabel = label;
+    f.obs->timestamp = mrpt::Clock::fromDouble(time);
+    f.obs->minSensorDistance = 0;
+    f.obs->maxSensorDistance = static_cast<float>(maxRange);
+    f.obs->fieldOfView_yaw = static_cast<float>(fov);
+    f.obs->fieldOfView_pitch = 0;
+    f.obs->sensor_std_range = static_cast<float>(stdRange);
+    f.obs->sensor_std_yaw = static_cast<float>(stdBearing);
+    f.obs->sensor_std_pitch = 0;
+    f.obs->validCovariances = false;
+    f.frame = mrpt::obs::CSensoryFrame::Create();
+    f.frame->insert(f.obs);
+    return f;
+}
+
+void addMeasurement(CObservationBearingRange& obs, double range, double bearing, int32_t id)
+{
+    CObservationBearingRange::TMeasurement m;
+    m.range = static_cast<float>(range);
+    m.yaw = static_cast<float>(wrapAngle(bearing));
+    m.pitch = 0;
+    m.landmarkID = id;
+    obs.sensedData.push_back(m);
+}
+
+void requireMotionModel(const MotionModelParameters& m)
+{
+    const auto& g = m.gaussianModel;
+    for (const double x : {g.a1, g.a2, g.a3, g.a4, g.minStdXY, g.minStdPHI})
+        requireOption(std::isfinite(x) && x >= 0,
+                      "motion model: Gaussian parameters must be finite and >= 0");
+}
+
+// ------------------------------------------------------------------ Victoria Park
+struct CarSample
+{
+    double time, speed, steering;
+};
+
+struct ScanRows
+{
+    long long index = -1;
+    double time = 0;
+    std::vector<std::pair<double, double>> rangeBearing;  //!< laser frame, 0 ahead
+};
+}  // namespace
+
+VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
+{
+    requireOption(!o.dir.empty(), "Victoria Park import: no folder given");
+    requireOption(std::isfinite(o.std_range_m) && o.std_range_m > 0,
+                  "Victoria Park import: std_range_m must be > 0");
+    requireOption(std::isfinite(o.std_bearing_rad) && o.std_bearing_rad > 0,
+                  "Victoria Park import: std_bearing_rad must be > 0");
+    requireOption(std::isfinite(o.max_range_m) && o.max_range_m > 0,
+                  "Victoria Park import: max_range_m must be > 0");
+    requireOption(std::isfinite(o.a) && std::isfinite(o.b) && std::isfinite(o.H) &&
+                      std::isfinite(o.L) && o.L > 0,
+                  "Victoria Park import: car geometry a, b, H must be finite and L > 0");
+    requireMotionModel(o.motion);
+
+    VictoriaParkImport out;
+
+    // Odometry: time, speed of the rear left wheel, steering.
+    const std::string odoPath = inDir(o.dir, "odometry.csv");
+    const char* odoNames = "time_s, speed_mps, steering_rad";
+    requireCsvHeader(odoPath, 3, odoNames);
+    std::vector<CarSample> odo;
+    std::vector<double> odoTimes;
+    detail::forEachRow(
+        odoPath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 3, odoNames, odoPath, line);
+            if (!odo.empty()) requireIncreasing(odo.back().time, v[0], false, odoPath, line);
+            const double t = std::tan(v[2]);
+            if (!(std::abs(v[2]) < M_PI / 2) || !(1 - t * o.H / o.L > 1e-3))
+                throw std::runtime_error(at(odoPath, line) + "steering " + number(v[2]) +
+                                         " rad is out of range for the car model");
+            odo.push_back({v[0], v[1], v[2]});
+            odoTimes.push_back(v[0]);
+        },
+        /*csv=*/true);
+    if (odo.empty()) throw std::runtime_error(odoPath + ": no rows");
+
+    // Tree detections, grouped by scan.
+    const std::string detPath = inDir(o.dir, "tree_detections.csv");
+    const char* detNames = "scan_index, time_s, range_m, bearing_laser_rad_0_to_pi, diameter_m";
+    requireCsvHeader(detPath, 5, detNames);
+    std::vector<ScanRows> scans;
+    detail::forEachRow(
+        detPath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 5, detNames, detPath, line);
+            const long long index = integerIn(v[0], 0, 100000000, "scan index", detPath, line);
+            if (scans.empty() || index != scans.back().index)
+            {
+                if (!scans.empty())
+                {
+                    if (index < scans.back().index)
+                        throw std::runtime_error(at(detPath, line) + "scan index " +
+                                                 std::to_string(index) + " after " +
+                                                 std::to_string(scans.back().index));
+                    requireIncreasing(scans.back().time, v[1], true, detPath, line);
+                }
+                scans.push_back({index, v[1], {}});
+            }
+            else if (v[1] != scans.back().time)
+                throw std::runtime_error(at(detPath, line) + "scan " + std::to_string(index) +
+                                         " at time " + number(v[1]) + ", earlier rows say " +
+                                         number(scans.back().time));
+            if (!(v[2] > 0) || !(v[4] >= 0))
+                throw std::runtime_error(at(detPath, line) + "range " + number(v[2]) +
+                                         " m or diameter " + number(v[4]) + " m is not positive");
+            if (!(v[3] >= -1e-9 && v[3] <= M_PI + 1e-9))
+                throw std::runtime_error(at(detPath, line) + "bearing " + number(v[3]) +
+                                         " rad is outside 0..pi");
+            scans.back().rangeBearing.emplace_back(v[2] + v[4] / 2, v[3] - M_PI / 2);
+        },
+        /*csv=*/true);
+    if (scans.empty()) throw std::runtime_error(detPath + ": no rows");
+
+    // One step per scan index; times of scans without detections interpolated.
+    PiecewiseOdometry integrator(odoTimes);
+    const auto piece = [&](size_t k, double dt)
+    {
+        const CarSample& s = odo[k];
+        const double tanSteer = std::tan(s.steering);
+        const double vc = s.speed / (1 - tanSteer * o.H / o.L);  // at the rear axle centre
+        const TPose2D axle = unicycleArc(vc, vc * tanSteer / o.L, dt);
+        // The laser sits at (a, b, 0) on the axle frame: its motion is S^-1 (+) axle (+) S.
+        const double c = std::cos(axle.phi), sn = std::sin(axle.phi);
+        return TPose2D{axle.x + o.a * c - o.b * sn - o.a, axle.y + o.a * sn + o.b * c - o.b,
+                       axle.phi};
+    };
+    Dataset& d = out.dataset;
+    double previousTime = scans.front().time;
+    size_t next = 0;  // scans[next] is the next listed scan
+    for (long long index = scans.front().index; index <= scans.back().index; index++)
+    {
+        double time;
+        const ScanRows* rows = nullptr;
+        if (scans[next].index == index)
+        {
+            rows = &scans[next];
+            time = rows->time;
+            next++;
+        }
+        else
+        {
+            const ScanRows& a = scans[next - 1];
+            const ScanRows& b = scans[next];
+            time = a.time + (b.time - a.time) * static_cast<double>(index - a.index) /
+                                static_cast<double>(b.index - a.index);
+            out.scansWithoutDetections++;
+        }
+        const TPose2D inc =
+            d.steps.empty() ? TPose2D{0, 0, 0} : integrator.increment(previousTime, time, piece);
+        previousTime = time;
+
+        Frame f = makeFrame(time, "TREES", o.std_range_m, o.std_bearing_rad, o.max_range_m, M_PI);
+        if (rows)
+            for (const auto& [range, bearing] : rows->rangeBearing)
+            {
+                if (range > o.max_range_m)
+                {
+                    out.detectionsBeyondMaxRange++;
+                    continue;
+                }
+                addMeasurement(*f.obs, range, bearing, -1);
+                out.maxRange = std::max(out.maxRange, range);
+                out.detections++;
+            }
+        d.steps.push_back({time, odometryAction(inc, o.motion, time), f.frame});
+    }
+    out.scans = d.steps.size();
+
+    if (!o.references) return out;
+
+    const std::string gpsPath = inDir(o.dir, "gps.csv");
+    const char* gpsNames = "time_s, x_Lo_m, y_La_m";
+    requireCsvHeader(gpsPath, 3, gpsNames);
+    std::vector<StampedPose> gps;
+    detail::forEachRow(
+        gpsPath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 3, gpsNames, gpsPath, line);
+            if (!gps.empty()) requireIncreasing(gps.back().time, v[0], true, gpsPath, line);
+            gps.push_back({v[0], {v[1], v[2], 0}});
+        },
+        /*csv=*/true);
+    if (gps.empty()) throw std::runtime_error(gpsPath + ": no rows");
+    d.references.emplace_back("gps", std::move(gps));
+
+    const std::string posesPath = inDir(o.dir, "isam2_reference_poses.txt");
+    detail::forEachRow(posesPath,
+                       [&](const std::vector<double>& v, size_t line)
+                       {
+                           requireColumns(v, 3, "x y theta", posesPath, line);
+                           out.isam2Poses.push_back({v[0], v[1], v[2]});
+                       });
+    if (out.isam2Poses.empty()) throw std::runtime_error(posesPath + ": no rows");
+    const std::string lmPath = inDir(o.dir, "isam2_reference_landmarks.txt");
+    detail::forEachRow(lmPath,
+                       [&](const std::vector<double>& v, size_t line)
+                       {
+                           requireColumns(v, 2, "x y", lmPath, line);
+                           out.isam2Landmarks.push_back(
+                               {v[0], v[1], static_cast<int64_t>(out.isam2Landmarks.size())});
+                       });
+    if (out.isam2Landmarks.empty()) throw std::runtime_error(lmPath + ": no rows");
+    return out;
+}
+
+// ------------------------------------------------------------------ UTIAS MRCLAM
+namespace
+{
+constexpr int kRobots = 5;  //!< subjects 1..5 are robots, the rest landmarks
+
+struct Velocity
+{
+    double time, v, w;
+};
+
+/** Vicon pose at t by linear interpolation (shortest arc in yaw); t within the samples. */
+TPose2D interpolate(const std::vector<StampedPose>& gt, double t)
+{
+    auto it = std::upper_bound(gt.begin(), gt.end(), t,
+                               [](double x, const StampedPose& p) { return x < p.time; });
+    if (it == gt.begin()) return gt.front().pose;
+    if (it == gt.end()) return gt.back().pose;
+    const StampedPose& b = *it;
+    const StampedPose& a = *(it - 1);
+    const double f = (t - a.time) / (b.time - a.time);
+    return {a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
+            wrapAngle(a.pose.phi + f * wrapAngle(b.pose.phi - a.pose.phi))};
+}
+}  // namespace
+
+MrclamImport importMrclam(const MrclamImportOptions& o)
+{
+    requireOption(o.robot >= 1 && o.robot <= kRobots,
+                  "MRCLAM import: robot " + std::to_string(o.robot) + " is not in 1..5");
+    requireOption(!o.dir.empty(), "MRCLAM import: no folder given");
+    requireOption(std::isfinite(o.std_range_m) && o.std_range_m > 0,
+                  "MRCLAM import: std_range_m must be > 0");
+    requireOption(std::isfinite(o.std_bearing_rad) && o.std_bearing_rad > 0,
+                  "MRCLAM import: std_bearing_rad must be > 0");
+    requireOption(std::isfinite(o.max_range_m) && o.max_range_m > 0,
+                  "MRCLAM import: max_range_m must be > 0");
+    requireOption(std::isfinite(o.field_of_view_rad) && o.field_of_view_rad > 0 &&
+                      o.field_of_view_rad <= 2 * M_PI,
+                  "MRCLAM import: field_of_view_rad must be in (0, 2 pi]");
+    requireOption(std::isfinite(o.odometry_delay_s),
+                  "MRCLAM import: odometry_delay_s must be finite");
+    requireMotionModel(o.motion);
+
+    MrclamImport out;
+    const std::string robot = "Robot" + std::to_string(o.robot);
+
+    // Barcode -> subject.
+    const std::string barcodePath = inDir(o.dir, "Barcodes.dat");
+    std::map<long long, int> subjectOf;
+    std::set<long long> subjects;
+    detail::forEachRow(
+        barcodePath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 2, "subject barcode", barcodePath, line);
+            const long long subject = integerIn(v[0], 1, 1000000, "subject", barcodePath, line);
+            const long long barcode = integerIn(v[1], 0, 1000000, "barcode", barcodePath, line);
+            if (!subjectOf.emplace(barcode, static_cast<int>(subject)).second ||
+                !subjects.insert(subject).second)
+                throw std::runtime_error(at(barcodePath, line) + "subject " +
+                                         std::to_string(subject) + " or barcode " +
+                                         std::to_string(barcode) + " listed twice");
+        });
+    if (subjectOf.empty()) throw std::runtime_error(barcodePath + ": no rows");
+
+    // Surveyed landmarks (world frame for now).
+    const std::string lmPath = inDir(o.dir, "Landmark_Groundtruth.dat");
+    std::vector<TrueLandmark> landmarks;
+    detail::forEachRow(
+        lmPath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 5, "subject x y x_std y_std", lmPath, line);
+            const long long subject =
+                integerIn(v[0], kRobots + 1, 1000000, "landmark subject", lmPath, line);
+            for (const auto& l : landmarks)
+                if (l.id == subject)
+                    throw std::runtime_error(at(lmPath, line) + "subject " +
+                                             std::to_string(subject) + " listed twice");
+            landmarks.push_back({v[1], v[2], static_cast<int64_t>(subject)});
+        });
+    if (landmarks.empty()) throw std::runtime_error(lmPath + ": no rows");
+
+    // Odometry and Vicon.
+    const std::string odoPath = inDir(o.dir, robot + "_Odometry.dat");
+    std::vector<Velocity> odo;
+    std::vector<double> odoTimes;
+    detail::forEachRow(odoPath,
+                       [&](const std::vector<double>& v, size_t line)
+                       {
+                           requireColumns(v, 3, "time v w", odoPath, line);
+                           const double t = v[0] + o.odometry_delay_s;
+                           if (!odo.empty())
+                               requireIncreasing(odo.back().time, t, false, odoPath, line);
+                           odo.push_back({t, v[1], v[2]});
+                           odoTimes.push_back(t);
+                       });
+    if (odo.empty()) throw std::runtime_error(odoPath + ": no rows");
+    const std::string gtPath = inDir(o.dir, robot + "_Groundtruth.dat");
+    std::vector<StampedPose> gt;
+    detail::forEachRow(gtPath,
+                       [&](const std::vector<double>& v, size_t line)
+                       {
+                           requireColumns(v, 4, "time x y theta", gtPath, line);
+                           if (!gt.empty())
+                               requireIncreasing(gt.back().time, v[0], true, gtPath, line);
+                           gt.push_back({v[0], {v[1], v[2], wrapAngle(v[3])}});
+                       });
+    if (gt.empty()) throw std::runtime_error(gtPath + ": no rows");
+    const double spanStart = std::max(odo.front().time, gt.front().time);
+    const double spanEnd = std::min(odo.back().time, gt.back().time);
+    if (!(spanStart <= spanEnd))
+        throw std::runtime_error(odoPath + ": odometry and " + gtPath + " do not overlap in time");
+
+    // Measurements, one frame per distinct time inside the span.
+    const std::string measPath = inDir(o.dir, robot + "_Measurement.dat");
+    Dataset& d = out.dataset;
+    Frame frame;
+    double lastTime = -std::numeric_limits<double>::infinity();
+    detail::forEachRow(
+        measPath,
+        [&](const std::vector<double>& v, size_t line)
+        {
+            requireColumns(v, 4, "time barcode range bearing", measPath, line);
+            const double t = v[0];
+            requireIncreasing(lastTime, t, false, measPath, line);
+            lastTime = t;
+            const long long barcode = integerIn(v[1], 0, 1000000, "barcode", measPath, line);
+            if (!(v[2] > 0))
+                throw std::runtime_error(at(measPath, line) + "range " + number(v[2]) +
+                                         " m is not positive");
+            const auto it = subjectOf.find(barcode);
+            const auto unknown = [&] {
+                return at(measPath, line) + "barcode " + std::to_string(barcode) + " is not in " +
+                       barcodePath;
+            };
+            if (it == subjectOf.end() && o.unknown_barcodes == UnknownBarcodePolicy::Error)
+                throw std::runtime_error(unknown());
+            if (t < spanStart || t > spanEnd)
+            {
+                out.measurementsOutsideSpan++;
+                return;
+            }
+            int32_t id = -1;
+            bool keep = true, landmark = false;
+            if (it == subjectOf.end())
+            {
+                out.unknownBarcodes++;
+                keep = o.unknown_barcodes == UnknownBarcodePolicy::Clutter;
+                out.warnings.push_back(unknown() + (keep ? " (kept as clutter)" : " (dropped)"));
+            }
+            else if (it->second <= kRobots)
+            {
+                out.robotMeasurements++;
+                keep = o.robots_as_clutter;
+            }
+            else
+            {
+                landmark = true;
+                id = o.hide_ids ? -1 : it->second;
+            }
+            if (d.steps.empty() || t != d.steps.back().time)
+            {
+                frame = makeFrame(t, "BARCODES", o.std_range_m, o.std_bearing_rad, o.max_range_m,
+                                  o.field_of_view_rad);
+                d.steps.push_back({t, nullptr, frame.frame});
+            }
+            if (!keep) return;
+            if (v[2] > o.max_range_m || std::abs(wrapAngle(v[3])) > o.field_of_view_rad / 2)
+            {
+                out.outsideSensorLimits++;
+                return;
+            }
+            if (landmark) out.landmarkMeasurements++;
+            addMeasurement(*frame.obs, v[2], v[3], id);
+        });
+    if (d.steps.empty())
+        throw std::runtime_error(measPath + ": no measurement between " + number(spanStart) +
+                                 " and " + number(spanEnd) + " s (odometry and Vicon span)");
+
+    // Odometry increments, ground truth in the first step's frame.
+    PiecewiseOdometry integrator(odoTimes);
+    const auto piece = [&](size_t k, double dt) { return unicycleArc(odo[k].v, odo[k].w, dt); };
+    out.origin = interpolate(gt, d.steps.front().time);
+    for (size_t k = 0; k < d.steps.size(); k++)
+    {
+        DatasetStep& s = d.steps[k];
+        const TPose2D inc =
+            k == 0 ? TPose2D{0, 0, 0} : integrator.increment(d.steps[k - 1].time, s.time, piece);
+        s.action = odometryAction(inc, o.motion, s.time);
+        d.truePath.push_back(between(out.origin, interpolate(gt, s.time)));
+    }
+    for (const auto& l : landmarks)
+    {
+        const TPose2D p = between(out.origin, {l.x, l.y, 0});
+        d.landmarks.push_back({p.x, p.y, l.id});
+    }
+    std::vector<StampedPose> vicon;
+    for (const auto& p : gt)
+        if (p.time >= d.steps.front().time && p.time <= d.steps.back().time)
+            vicon.push_back({p.time, between(out.origin, p.pose)});
+    d.references.emplace_back("vicon", std::move(vicon));
+    return out;
+}
+
+}  // namespace acslam
