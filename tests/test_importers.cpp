@@ -364,6 +364,28 @@ TEST_CASE("MRCLAM import: constant v and w integrate to an arc, Vicon in the fir
     CHECK(move->motionModelConfiguration.gaussianModel.a4 == mrclamMotionModel().gaussianModel.a4);
 }
 
+TEST_CASE("MRCLAM import: max_step_interval_s fills long gaps with odometry-only steps",
+          "[importers][mrclam]")
+{
+    auto opts = mrclamOptions(writeMrclam("mrclam_fill"));
+    const MrclamImport plain = importMrclam(opts);
+    opts.max_step_interval_s = 0.03;
+    const MrclamImport filled = importMrclam(opts);
+    const auto& d = filled.dataset;
+    REQUIRE(d.steps.size() == plain.dataset.steps.size() + filled.odometryOnlySteps);
+    CHECK(filled.odometryOnlySteps > 0);
+    size_t measurements = 0;
+    for (size_t k = 0; k < d.steps.size(); k++)
+    {
+        if (k > 0) CHECK(d.steps[k].time - d.steps[k - 1].time <= 0.03 + 1e-9);
+        measurements += observationOf(d.steps[k]).sensedData.size();
+    }
+    CHECK(measurements == filled.landmarkMeasurements);
+    // The same motion, in smaller pieces: the end of the integrated path does not change.
+    checkPose(integrated(d).back(), integrated(plain.dataset).back(), 1e-9);
+    checkPose(d.truePath.back(), plain.dataset.truePath.back(), 1e-12);
+}
+
 TEST_CASE("MRCLAM import: barcodes map to subjects, robots and unknown barcodes are filtered",
           "[importers][mrclam]")
 {

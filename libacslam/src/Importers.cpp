@@ -436,6 +436,8 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
                   "MRCLAM import: field_of_view_rad must be in (0, 2 pi]");
     requireOption(std::isfinite(o.odometry_delay_s),
                   "MRCLAM import: odometry_delay_s must be finite");
+    requireOption(std::isfinite(o.max_step_interval_s) && o.max_step_interval_s >= 0,
+                  "MRCLAM import: max_step_interval_s must be >= 0");
     requireMotionModel(o.motion);
 
     MrclamImport out;
@@ -574,6 +576,31 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
     if (d.steps.empty())
         throw std::runtime_error(measPath + ": no measurement between " + number(spanStart) +
                                  " and " + number(spanEnd) + " s (odometry and Vicon span)");
+
+    // Odometry-only steps (empty frames) in long gaps between measurement times.
+    if (o.max_step_interval_s > 0)
+    {
+        std::vector<DatasetStep> filled;
+        for (const DatasetStep& s : d.steps)
+        {
+            if (!filled.empty())
+            {
+                const double t0 = filled.back().time, gap = s.time - t0;
+                const auto extra = static_cast<size_t>(std::ceil(gap / o.max_step_interval_s)) - 1;
+                for (size_t i = 1; i <= extra; i++)
+                {
+                    const double t = t0 + gap * static_cast<double>(i) / (extra + 1);
+                    filled.push_back({t, nullptr,
+                                      makeFrame(t, "BARCODES", o.std_range_m, o.std_bearing_rad,
+                                                o.max_range_m, o.field_of_view_rad)
+                                          .frame});
+                    out.odometryOnlySteps++;
+                }
+            }
+            filled.push_back(s);
+        }
+        d.steps = std::move(filled);
+    }
 
     // Odometry increments, ground truth in the first step's frame.
     PiecewiseOdometry integrator(odoTimes);

@@ -253,6 +253,10 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
                                          "Drop", "POLICY", cmd);
     TCLAP::ValueArg<double> delay("", "odometry-delay", "mrclam: added to odometry times [s]",
                                   false, 0, "S", cmd);
+    TCLAP::ValueArg<double> maxInterval(
+        "", "max-step-interval",
+        "mrclam: insert odometry-only steps so that none spans more than S seconds (0: off)", false,
+        0, "S", cmd);
     if (!parseCommand(cmd, argc, argv, 3)) return {};
     const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
     {
@@ -296,6 +300,7 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
         throw std::invalid_argument("--unknown-barcodes " + unknown.getValue() +
                                     ": not Error, Drop or Clutter");
     o.odometry_delay_s = delay.getValue();
+    o.max_step_interval_s = maxInterval.getValue();
     if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
     if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
     return [o, prefix](std::ostream& os)
@@ -307,7 +312,8 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
            << im.landmarkMeasurements << " landmark measurements, " << im.robotMeasurements
            << " of robots (" << (o.robots_as_clutter ? "kept as clutter" : "dropped") << "), "
            << im.unknownBarcodes << " unknown barcodes, " << im.outsideSensorLimits
-           << " outside the sensor limits: " << prefix << ".rawlog\n";
+           << " outside the sensor limits, " << im.odometryOnlySteps
+           << " odometry-only steps inserted: " << prefix << ".rawlog\n";
     };
 }
 }  // namespace

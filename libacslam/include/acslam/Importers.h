@@ -4,11 +4,11 @@
  * CObservationBearingRange per step): ACFR Victoria Park (tree detections from a car) and UTIAS
  * MRCLAM (barcode range-bearing measurements from small robots, with Vicon ground truth).
  *
- * Both read the files exactly as published (see ../shared/datasets/README.md beside the checkout) and throw a
- * one-line std::runtime_error naming the file and line (std::invalid_argument for bad options)
- * on a missing file, a row with too few or too many columns, a non-finite value, timestamps
- * that go backwards or an unknown barcode (when asked to). Timestamps of actions, observations
- * and frames are mrpt::Clock::fromDouble(time [s]).
+ * Both read the files exactly as published (see ../shared/datasets/README.md beside the checkout)
+ * and throw a one-line std::runtime_error naming the file and line (std::invalid_argument for bad
+ * options) on a missing file, a row with too few or too many columns, a non-finite value,
+ * timestamps that go backwards or an unknown barcode (when asked to). Timestamps of actions,
+ * observations and frames are mrpt::Clock::fromDouble(time [s]).
  */
 #pragma once
 
@@ -138,6 +138,10 @@ struct MrclamImportOptions
      * best at about +0.2 s (the robots execute their (v, w) that much later: the per-step
      * heading residual std falls from 0.021 to 0.013 rad for robot 1). */
     double odometry_delay_s = 0;
+    /** > 0: steps without measurements (empty frames) are inserted in longer gaps between
+     * measurement times, so that no step spans more than this [s]: the filters then propagate
+     * the pose through a long gap (up to 53 s in dataset 6) in small increments. */
+    double max_step_interval_s = 0;
     MotionModelParameters motion = mrclamMotionModel();  //!< written into every action
 };
 
@@ -158,6 +162,7 @@ struct MrclamImport
     /** Measurements that would be kept but lie beyond max_range_m or the field of view. */
     size_t outsideSensorLimits = 0;
     size_t measurementsOutsideSpan = 0;  //!< before odometry/Vicon start or after either ends
+    size_t odometryOnlySteps = 0;        //!< inserted by max_step_interval_s
     std::vector<std::string> warnings;   //!< one line each, naming file and line
 };
 
