@@ -9,6 +9,7 @@
 #include <mrpt/slam/CRangeBearingKFSLAM2D.h>
 
 #include "detail/cpu_time.h"
+#include "detail/errors.h"
 
 namespace acslam
 {
@@ -66,8 +67,22 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
     {
         auto action = s.action ? s.action : still;
         auto frame = options.hide_landmark_ids ? withoutIds(*s.frame) : s.frame;
+        if (!frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+        {
+            // MRPT's EKF requires one in every frame: an empty observation sees nothing.
+            frame = std::make_shared<mrpt::obs::CSensoryFrame>(*frame);
+            frame->insert(mrpt::obs::CObservationBearingRange::Create());
+        }
         const double t0 = detail::threadCpuSeconds();
-        ekf.processActionObservation(action, frame);
+        try
+        {
+            ekf.processActionObservation(action, frame);
+        }
+        catch (const std::exception& e)
+        {
+            throw std::runtime_error(rawlog.path + ": entry " + std::to_string(s.entry) +
+                                     ": MRPT EKF-SLAM: " + detail::innermostMessage(e));
+        }
         run.step_cpu_s.push_back(detail::threadCpuSeconds() - t0);
         run.filter_cpu_s += run.step_cpu_s.back();
         mrpt::poses::CPosePDFGaussian pose;
