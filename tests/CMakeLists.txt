@@ -19,3 +19,9 @@ target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets"
   ACSLAM_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 catch_discover_tests(acslam_tests EXTRA_ARGS --warn NoTests)
+# MRPT's own apps (package mrpt-apps) read what acslam-cli simulate writes.
+if(TARGET acslam-cli)
+  add_test(NAME mrpt_apps_accept_simulated_rawlog
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mrpt_apps_accept_rawlog.sh
+                   $<TARGET_FILE:acslam-cli> ${PROJECT_SOURCE_DIR})
+endif()
