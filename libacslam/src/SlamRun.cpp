@@ -7,6 +7,7 @@
 #include <acslam/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/poses/CPosePDF.h>
 #include <mrpt/system/filesystem.h>
 
@@ -78,6 +79,7 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
     requireKey(ground_truth_max_gap > 0, s, "ground_truth_max_gap", ground_truth_max_gap,
                "must be > 0");
     ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
+    ground_truth_landmarks = c.read_string(s, "ground_truth_landmarks", ground_truth_landmarks);
     requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2, s,
                "ground_truth_has_yaw", ground_truth_has_yaw,
                "position-only truth needs ground_truth_alignment = SE2");
@@ -109,6 +111,8 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
              "TUM: steps between samples further apart are not evaluated [s]");
     writeKey(c, s, "ground_truth_has_yaw", ground_truth_has_yaw,
              "false: position-only truth (GPS), no yaw metrics");
+    writePath("ground_truth_landmarks", ground_truth_landmarks,
+              "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth");
     writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
     writeKey(c, s, "method", method,
              "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])");
@@ -135,6 +139,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.run.loadFromConfigFile(ini, kRunSection);
     cfg.run.rawlog = resolve(cfg.run.rawlog, baseDir);
     cfg.run.ground_truth = resolve(cfg.run.ground_truth, baseDir);
+    cfg.run.ground_truth_landmarks = resolve(cfg.run.ground_truth_landmarks, baseDir);
     loadPfOptions(cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
     {
@@ -304,7 +309,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
 /** The configured ground truth at each step of `rawlog`, in the truth's own frame (relative to
  * the first step unless aligned by SE2). */
 std::vector<std::optional<TPose2D>> truthAtSteps(const SlamRunOptions& o, const Rawlog& rawlog,
-                                                 std::string& format)
+                                                 std::string& format, TPose2D& first)
 {
     const std::string& path = o.ground_truth;
     const bool tum = o.ground_truth_format == GroundTruthFormat::TUM ||
@@ -322,6 +327,7 @@ std::vector<std::optional<TPose2D>> truthAtSteps(const SlamRunOptions& o, const 
                                      std::to_string(rawlog.steps.size()) +
                                      " steps (one row per step expected; a timestamped file "
                                      "needs ground_truth_format = TUM)");
+        first = gt.front();
         if (relative) gt = relativeToFirst(gt);
         out.assign(gt.begin(), gt.end());
         return out;
@@ -343,7 +349,7 @@ std::vector<std::optional<TPose2D>> truthAtSteps(const SlamRunOptions& o, const 
             throw std::runtime_error(path + ": no ground truth at the first step (time " +
                                      std::to_string(times.front()) +
                                      "); use ground_truth_alignment = SE2");
-        const TPose2D first = *out.front();
+        first = *out.front();
         for (auto& p : out)
             if (p) p = between(first, *p);
     }
@@ -412,40 +418,94 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
 }
 
-SlamResult runSlam(const SlamConfig& config)
+RunInputs loadRunInputs(const SlamConfig& config)
 {
-    if (config.run.rawlog.empty())
+    const SlamRunOptions& o = config.run;
+    if (o.rawlog.empty())
         throw std::invalid_argument("no rawlog: give --rawlog or [SLAM_App] rawlog");
-    const Rawlog rawlog = readRawlog(config.run.rawlog);
-    std::vector<std::optional<TPose2D>> truth;
-    std::string format;
-    if (!config.run.ground_truth.empty()) truth = truthAtSteps(config.run, rawlog, format);
-    SlamResult r = runFilter(config, rawlog);
-    if (!truth.empty())
+    RunInputs in;
+    in.rawlog = readRawlog(o.rawlog);
+    in.alignment = o.ground_truth_alignment;
+    in.truthHasYaw = o.ground_truth_has_yaw;
+    in.truthSource = o.ground_truth;
+    TPose2D first{0, 0, 0};
+    if (!o.ground_truth.empty()) in.truth = truthAtSteps(o, in.rawlog, in.truthFormat, first);
+    if (!o.ground_truth_landmarks.empty())
     {
-        r.ground_truth_format = format;
+        in.landmarks = loadLandmarks(o.ground_truth_landmarks);
+        // Into the truth's frame: relative to the first step's true pose, as the path.
+        if (o.ground_truth_alignment == GroundTruthAlignment::None)
+            for (auto& l : in.landmarks)
+            {
+                const TPose2D p = between(first, TPose2D{l.x, l.y, 0});
+                l.x = p.x, l.y = p.y;
+            }
+    }
+    return in;
+}
+
+RunInputs runInputsOf(const Dataset& d, const std::string& name)
+{
+    RunInputs in;
+    in.rawlog.path = name;
+    in.rawlog.layout = RawlogLayout::ActionFirst;
+    for (size_t k = 0; k < d.steps.size(); k++)
+    {
+        Step s;
+        s.action = d.steps[k].action;
+        s.frame = d.steps[k].frame;
+        s.timestamp = mrpt::Clock::fromDouble(d.steps[k].time);
+        s.entry = 2 * k + 1;
+        in.rawlog.steps.push_back(s);
+        if (const auto o = s.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+            in.rawlog.measurements += o->sensedData.size();
+    }
+    in.rawlog.entries = 2 * d.steps.size();
+    in.truth.assign(d.truePath.begin(), d.truePath.end());  // starts at (0, 0, 0)
+    if (!in.truth.empty()) in.truthFormat = "RobotPath";
+    in.landmarks = d.landmarks;
+    in.truthSource = name;
+    return in;
+}
+
+SlamResult runSlam(const SlamConfig& config, const RunInputs& in)
+{
+    SlamResult r = runFilter(config, in.rawlog);
+    if (!in.truth.empty())
+    {
+        r.ground_truth_format = in.truthFormat;
         try
         {
-            evaluate(r, truth, config.run.ground_truth_alignment, config.run.ground_truth_has_yaw);
+            evaluate(r, in.truth, in.alignment, in.truthHasYaw);
         }
         catch (const std::exception& e)
         {
-            throw std::runtime_error(config.run.ground_truth + ": " + e.what());
+            throw std::runtime_error(in.truthSource + ": " + e.what());
+        }
+        r.trueLandmarks = in.landmarks;
+        for (auto& l : r.trueLandmarks)
+        {
+            const TPose2D p = between(r.alignment, TPose2D{l.x, l.y, 0});
+            l.x = p.x, l.y = p.y;
         }
     }
     return r;
 }
 
+SlamResult runSlam(const SlamConfig& config)
+{
+    return runSlam(config, loadRunInputs(config));
+}
+
 SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
                    const std::vector<TPose2D>& groundTruth)
 {
-    SlamResult r = runFilter(config, rawlog);
-    if (!groundTruth.empty())
-    {
-        r.ground_truth_format = "RobotPath";
-        evaluate(r, {groundTruth.begin(), groundTruth.end()}, GroundTruthAlignment::None, true);
-    }
-    return r;
+    RunInputs in;
+    in.rawlog = rawlog;
+    in.truth.assign(groundTruth.begin(), groundTruth.end());
+    if (!in.truth.empty()) in.truthFormat = "RobotPath";
+    in.truthSource = "ground truth";
+    return runSlam(config, in);
 }
 
 namespace

@@ -43,10 +43,11 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     std::string ground_truth;  //!< robot path, per step or timestamped (optional)
     GroundTruthFormat ground_truth_format = GroundTruthFormat::Auto;
     GroundTruthAlignment ground_truth_alignment = GroundTruthAlignment::None;
-    double ground_truth_max_gap = 1.0;  //!< [s] TUM: no truth between samples further apart
-    bool ground_truth_has_yaw = true;   //!< false: position only (GPS)
-    uint32_t random_seed = 1;           //!< seed of the filter's random stream
-    Method method = Method::FastSLAM;   //!< what runs
+    double ground_truth_max_gap = 1.0;   //!< [s] TUM: no truth between samples further apart
+    bool ground_truth_has_yaw = true;    //!< false: position only (GPS)
+    std::string ground_truth_landmarks;  //!< true landmarks (optional), ground truth's frame
+    uint32_t random_seed = 1;            //!< seed of the filter's random stream
+    Method method = Method::FastSLAM;    //!< what runs
     PoseEstimate estimate = PoseEstimate::BestParticle;
 };
 
@@ -96,10 +97,11 @@ struct SlamResult
     /** Truth at each step in the estimates' frame (after alignment); empty if none given,
      * nothing at steps without truth. */
     std::vector<std::optional<TPose2D>> groundTruth;
-    std::string ground_truth_format;    //!< RobotPath | TUM (resolved), or empty
-    size_t evaluated_steps = 0;         //!< steps with truth
-    TPose2D alignment{0, 0, 0};         //!< SE2: estimate frame -> truth frame
-    std::vector<TPose2D> odometryPath;  //!< dead reckoning from the odometry means
+    std::string ground_truth_format;          //!< RobotPath | TUM (resolved), or empty
+    size_t evaluated_steps = 0;               //!< steps with truth
+    TPose2D alignment{0, 0, 0};               //!< SE2: estimate frame -> truth frame
+    std::vector<TrueLandmark> trueLandmarks;  //!< in the estimates' frame; empty if none given
+    std::vector<TPose2D> odometryPath;        //!< dead reckoning from the odometry means
 
     // Metrics (NaN where ground truth is missing)
     double position_rmse_m = 0, mean_position_error_m = 0, max_position_error_m = 0;
@@ -107,6 +109,29 @@ struct SlamResult
     double mean_particles = 0, filter_cpu_s = 0;
     size_t min_particles = 0, max_particles = 0;
 };
+
+/** What a run reads, loaded once (a comparison runs many seeds on it). */
+struct RunInputs
+{
+    Rawlog rawlog;
+    /** Truth at each step in the truth's frame (relative to the first step's true pose unless
+     * `alignment` is SE2); empty: none; nothing at steps without truth. */
+    std::vector<std::optional<TPose2D>> truth;
+    std::string truthFormat;              //!< RobotPath | TUM
+    std::vector<TrueLandmark> landmarks;  //!< true landmarks in the truth's frame, or empty
+    GroundTruthAlignment alignment = GroundTruthAlignment::None;
+    bool truthHasYaw = true;
+    std::string truthSource;  //!< names the truth in error messages
+};
+
+/** Loads the configured rawlog, ground truth and true landmarks. Throws naming the file. */
+RunInputs loadRunInputs(const SlamConfig& config);
+
+/** A simulated dataset as run inputs, without files (truth: its true path and landmarks). */
+RunInputs runInputsOf(const Dataset& dataset, const std::string& name);
+
+/** Runs the configured method over loaded inputs and evaluates it against their truth. */
+SlamResult runSlam(const SlamConfig& config, const RunInputs& inputs);
 
 /** Runs the configured algorithm over the configured rawlog. Throws std::runtime_error or
  * std::invalid_argument with a message naming the file, entry or key on bad input. */
