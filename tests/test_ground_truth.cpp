@@ -56,7 +56,7 @@ TEST_CASE("SE(2) fit recovers a known rotation and translation", "[ground-truth]
     CHECK_THROWS_WITH(fitSE2({a[0]}, {b[0]}), Catch::Matchers::Contains("at least 2"));
 }
 
-TEST_CASE("run: TUM truth matched by time equals the per-step truth; SE2 undoes a rigid move",
+TEST_CASE("run: TUM truth matched by time equals the per-step truth, SE2 undoes a rigid move",
           "[ground-truth][slam]")
 {
     const std::string dir = tempDir("gt_tum");

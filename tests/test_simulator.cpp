@@ -145,7 +145,7 @@ TEST_CASE("noise-free observations equal the measurement model of the true pose"
     CHECK(seen > 100);
 }
 
-TEST_CASE("walls hide poles behind them; detection probability 0 sees nothing", "[simulator]")
+TEST_CASE("walls hide poles behind them, detection probability 0 sees nothing", "[simulator]")
 {
     const TPose2D start{0, 0, 0};
     mrpt::random::CRandomGenerator rng(3);
