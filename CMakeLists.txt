@@ -12,6 +12,7 @@ option(ACSLAM_BUILD_TESTS "Build the Catch2 unit tests" ON)
 find_package(mrpt-slam 2.5 REQUIRED)   # pulls bayes, obs, maps, poses, random, config
 find_package(mrpt-tclap 2.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp only
 
 add_subdirectory(libacslam)
 if(ACSLAM_BUILD_APPS)

@@ -7,11 +7,13 @@ add_library(acslam
   src/FastSlamPdf_TOptions.cpp
   src/RawlogReader.cpp
   src/GroundTruth.cpp
+  src/Metrics.cpp
   src/Dataset.cpp
   src/Importers.cpp
   src/Simulator.cpp
   src/MrptBaselines.cpp
   src/SlamRun.cpp
+  src/Figures.cpp
   src/SlamApp.cpp
 )
 add_library(acslam::acslam ALIAS acslam)
@@ -21,6 +23,9 @@ target_include_directories(acslam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(acslam PUBLIC mrpt::slam mrpt::tclap Eigen3::Eigen)
+# OpenCV draws the figures (Figures.cpp) and stays out of the public headers.
+target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
+target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 install(TARGETS acslam EXPORT acslamTargets)
 install(DIRECTORY include/acslam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT acslamTargets NAMESPACE acslam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)

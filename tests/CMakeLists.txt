@@ -8,11 +8,16 @@ add_executable(acslam_tests
   test_rawlog.cpp
   test_options.cpp
   test_simulator.cpp
+  test_figures.cpp
   test_ground_truth.cpp
+  test_metrics.cpp
   test_slam.cpp
   test_importers.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
+# test_figures.cpp reads the PNGs back with cv::imread.
+target_link_libraries(acslam_tests PRIVATE ${OpenCV_LIBS})
+target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -66,6 +66,24 @@ TPose2D FastSlamPdf::weightedMeanPose() const
     return {x / sw, y / sw, std::atan2(s, c)};
 }
 
+Matrix3 FastSlamPdf::weightedPoseCovariance() const
+{
+    const TPose2D mean = weightedMeanPose();
+    double maxLogW = -std::numeric_limits<double>::infinity();
+    for (const auto& p : m_particles) maxLogW = std::max(maxLogW, p.log_w);
+    double sw = 0;
+    Matrix3 cov = Matrix3::Zero();
+    for (const auto& p : m_particles)
+    {
+        const double w = std::exp(p.log_w - maxLogW);
+        const Vector3 d(p.d.pose.x - mean.x, p.d.pose.y - mean.y,
+                        wrapAngle(p.d.pose.phi - mean.phi));
+        sw += w;
+        cov += w * d * d.transpose();
+    }
+    return cov / sw;
+}
+
 std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
     const mrpt::obs::CSensoryFrame& sf) const
 {

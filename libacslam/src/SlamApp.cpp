@@ -144,7 +144,7 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     TCLAP::ValueArg<std::string> algorithm(
         "", "algorithm",
         "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
-        "EKF-SLAM, options in [MRPT_EKF])",
+        "EKF-SLAM, [MRPT_EKF]) | MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])",
         false, "", "NAME", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
                                       "N", cmd);
@@ -164,8 +164,9 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     IniFile f = loadIni(ini.getValue());
     if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
     if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
-    if (algorithm.isSet() && algorithm.getValue() == "MRPT_EKF")
-        f.content.write("SLAM_App", "method", "MRPT_EKF");
+    if (algorithm.isSet() &&
+        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
+        f.content.write("SLAM_App", "method", algorithm.getValue());
     else if (algorithm.isSet())
     {
         f.content.write("SLAM_App", "method", "FastSLAM");
@@ -326,7 +327,8 @@ std::string SlamApp::usage()
            "\n"
            "Usage:\n"
            "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
-           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF] [--seed N]\n"
+           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
+           "                 [--seed N]\n"
            "                 --out DIR\n"
            "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
            "      metrics.json and config.ini into DIR and prints the accuracy.\n"

@@ -3,6 +3,7 @@
  * @brief A whole SLAM run: configuration, the filter loop, metrics and output files.
  */
 #include <acslam/GroundTruth.h>
+#include <acslam/Metrics.h>
 #include <acslam/Resampling.h>
 #include <acslam/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
@@ -34,6 +35,7 @@ constexpr const char* kRunSection = "SLAM_App";
 constexpr const char* kPfSection = "PF_options";
 constexpr const char* kSlamSection = "FastSLAM";
 constexpr const char* kEkfSection = "MRPT_EKF";
+constexpr const char* kRbpfSection = "MRPT_RBPF";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string resolve(const std::string& path, const std::string& baseDir)
@@ -76,6 +78,8 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
     ground_truth_format = readEnum(c, s, "ground_truth_format", ground_truth_format);
     ground_truth_alignment = readEnum(c, s, "ground_truth_alignment", ground_truth_alignment);
     ground_truth_max_gap = readDouble(c, s, "ground_truth_max_gap", ground_truth_max_gap);
+    landmark_gate = readDouble(c, s, "landmark_gate", landmark_gate);
+    requireKey(landmark_gate > 0, s, "landmark_gate", landmark_gate, "must be > 0");
     requireKey(ground_truth_max_gap > 0, s, "ground_truth_max_gap", ground_truth_max_gap,
                "must be > 0");
     ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
@@ -109,6 +113,8 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
              "None (truth relative to its first step) | SE2 (fit the path onto it: GPS)");
     writeKey(c, s, "ground_truth_max_gap", ground_truth_max_gap,
              "TUM: steps between samples further apart are not evaluated [s]");
+    writeKey(c, s, "landmark_gate", landmark_gate,
+             "an estimated landmark farther than this from every true one is spurious [m]");
     writeKey(c, s, "ground_truth_has_yaw", ground_truth_has_yaw,
              "false: position-only truth (GPS), no yaw metrics");
     writePath("ground_truth_landmarks", ground_truth_landmarks,
@@ -133,7 +139,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     mrpt::config::CConfigFileMemory saved;
     cfg.saveToIni(saved);
     mrpt::config::CConfigFileMemory reparsed(saved.getContent());
-    for (const char* s : {kRunSection, kPfSection, kSlamSection, kEkfSection})
+    for (const char* s : {kRunSection, kPfSection, kSlamSection, kEkfSection, kRbpfSection})
         detail::rejectUnknownKeys(ini, reparsed, s, "see acslam-cli run --dump-defaults");
 
     cfg.run.loadFromConfigFile(ini, kRunSection);
@@ -153,6 +159,22 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
         e.std_bearing = readDegrees(ini, s, "std_bearing_deg", e.std_bearing);
         requireKey(e.std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(e.std_bearing),
                    "must be >= 0");
+    }
+    {
+        using namespace detail;
+        const std::string s = kRbpfSection;
+        auto& b = cfg.rbpf;
+        b.particles = readUnsigned(ini, s, "particles", b.particles);
+        requireKey(b.particles >= 1, s, "particles", b.particles, "must be >= 1");
+        b.grid_resolution = readDouble(ini, s, "grid_resolution", b.grid_resolution);
+        requireKey(b.grid_resolution > 0, s, "grid_resolution", b.grid_resolution, "must be > 0");
+        b.insertion_lin_distance =
+            readDouble(ini, s, "insertion_lin_distance", b.insertion_lin_distance);
+        requireKey(b.insertion_lin_distance > 0, s, "insertion_lin_distance",
+                   b.insertion_lin_distance, "must be > 0");
+        b.max_insertion_range = readDouble(ini, s, "max_insertion_range", b.max_insertion_range);
+        requireKey(b.max_insertion_range > 0, s, "max_insertion_range", b.max_insertion_range,
+                   "must be > 0");
     }
     if (cfg.slam.algorithm == Algorithm::ACSLAM)
         detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
@@ -194,11 +216,23 @@ void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
         writeDegrees(ini, s, "std_bearing_deg", ekf.std_bearing,
                      "sensor bearing noise [deg] (0: from the rawlog)");
     }
+    {
+        using namespace detail;
+        const std::string s = kRbpfSection;
+        writeKey(ini, s, "particles", rbpf.particles, "MRPT RBPF: particles (fixed)");
+        writeKey(ini, s, "grid_resolution", rbpf.grid_resolution,
+                 "MRPT RBPF: occupancy grid cell [m]");
+        writeKey(ini, s, "insertion_lin_distance", rbpf.insertion_lin_distance,
+                 "MRPT RBPF: map update after this much motion [m]");
+        writeKey(ini, s, "max_insertion_range", rbpf.max_insertion_range,
+                 "MRPT RBPF: scan ranges beyond are not mapped [m]");
+    }
 }
 
 std::string SlamConfig::methodName() const
 {
     if (run.method == Method::MRPT_EKF) return "MRPT_EKF";
+    if (run.method == Method::MRPT_RBPF) return "MRPT_RBPF";
     return mrpt::typemeta::TEnumType<Algorithm>::value2name(slam.algorithm);
 }
 
@@ -226,30 +260,48 @@ void clearMetrics(SlamResult& r)
 {
     r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
     r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
+    r.mean_nees = r.landmark_rmse_m = kNaN;
 }
 
-/** MRPT's EKF-SLAM over every step. */
-SlamResult runEkf(const SlamConfig& config, const Rawlog& rawlog)
+/** One of MRPT's SLAM methods over every step. */
+SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
 {
     SlamResult r;
     r.config = config;
     r.layout = toString(rawlog.layout);
     r.odometryPath = odometryPath(rawlog);
-    const BaselineRun b = runMrptEkfSlam(rawlog, config.ekf);
+    BaselineRun b;
+    size_t particles = 1;
+    if (config.run.method == Method::MRPT_EKF)
+        b = runMrptEkfSlam(rawlog, config.ekf);
+    else
+    {
+        RbpfSlamOptions o = config.rbpf;
+        o.random_seed = config.run.random_seed;
+        b = runMrptRbpfSlam(rawlog, o);
+        particles = o.particles;
+        if (!b.used_laser)
+            r.note =
+                "odometry only: MRPT's RBPF ignores bearing-range observations and the "
+                "rawlog has no laser scans";
+    }
     for (size_t k = 0; k < b.path.size(); k++)
     {
         StepRecord rec;
         rec.pose = b.path[k];
         rec.cpu_s = b.step_cpu_s[k];
+        if (k < b.path_cov.size()) rec.pose_cov = b.path_cov[k];
         const double t = mrpt::Clock::toDouble(rawlog.steps[k].timestamp);
         rec.time = t > 0 ? t : static_cast<double>(k);
-        rec.particles = 1;
-        rec.ess = 1;
+        rec.particles = particles;
+        rec.ess = static_cast<double>(particles);
+        rec.landmarks = b.landmarks.size();
         r.steps.push_back(rec);
     }
     r.landmarks = b.landmarks;
     r.filter_cpu_s = b.filter_cpu_s;
-    r.mean_particles = 1, r.min_particles = r.max_particles = 1;
+    r.mean_particles = static_cast<double>(particles);
+    r.min_particles = r.max_particles = particles;
     clearMetrics(r);
     return r;
 }
@@ -257,7 +309,7 @@ SlamResult runEkf(const SlamConfig& config, const Rawlog& rawlog)
 /** The filter over every step: estimates, particle counts, CPU time and the final map. */
 SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
 {
-    if (config.run.method == Method::MRPT_EKF) return runEkf(config, rawlog);
+    if (config.run.method != Method::FastSLAM) return runBaseline(config, rawlog);
     SlamResult r;
     r.config = config;
     r.layout = toString(rawlog.layout);
@@ -294,6 +346,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         rec.particles = pdf.particlesCount();
         rec.ess = effectiveSampleSize(pdf.logWeights());
         rec.landmarks = pdf.bestParticle().landmarks.size();
+        rec.pose_cov = pdf.weightedPoseCovariance();
         r.filter_cpu_s += rec.cpu_s;
         sumParticles += rec.particles;
         r.min_particles = std::min(r.min_particles, rec.particles);
@@ -302,6 +355,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     }
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
     r.landmarks = pdf.bestParticle().landmarks;
+    for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
     return r;
 }
@@ -382,7 +436,8 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     const TPose2D odoAlignment = fit([&](size_t k) { return r.odometryPath[k]; });
 
     r.groundTruth.assign(truth.size(), std::nullopt);
-    double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0;
+    double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0, sumNees = 0;
+    size_t neesSteps = 0;
     r.evaluated_steps = 0;
     r.max_position_error_m = 0;
     for (size_t k = 0; k < truth.size(); k++)
@@ -405,6 +460,13 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
             rec.yaw_error_rad = wrapAngle(rec.pose.phi - g.phi);
             sumYaw2 += mrpt::square(*rec.yaw_error_rad);
         }
+        if (rec.pose_cov)
+        {
+            const double nees = hasYaw ? poseNees(rec.pose, g, *rec.pose_cov)
+                                       : positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y},
+                                                      rec.pose_cov->topLeftCorner<2, 2>());
+            if (std::isfinite(nees)) rec.nees = nees, sumNees += nees, neesSteps++;
+        }
         sumOdo2 += mrpt::square(std::hypot(r.odometryPath[k].x - go.x, r.odometryPath[k].y - go.y));
         r.evaluated_steps++;
     }
@@ -416,6 +478,7 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     r.mean_position_error_m = sumE / n;
     r.yaw_rmse_deg = hasYaw ? mrpt::RAD2DEG(std::sqrt(sumYaw2 / n)) : kNaN;
     r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
+    r.mean_nees = neesSteps > 0 ? sumNees / static_cast<double>(neesSteps) : kNaN;
 }
 
 RunInputs loadRunInputs(const SlamConfig& config)
@@ -489,6 +552,18 @@ SlamResult runSlam(const SlamConfig& config, const RunInputs& in)
             l.x = p.x, l.y = p.y;
         }
     }
+    if (!r.trueLandmarks.empty())
+    {
+        std::vector<Vector2> est, truth;
+        for (const auto& l : r.landmarks) est.push_back(l.mean);
+        for (const auto& l : r.trueLandmarks) truth.emplace_back(l.x, l.y);
+        const LandmarkMatching m = matchLandmarks(est, truth, config.run.landmark_gate);
+        r.landmark_rmse_m = m.rmse_m;
+        r.landmarks_matched = m.pairs.size();
+        r.landmarks_missed = m.missed;
+        r.landmarks_spurious = m.spurious;
+    }
+    r.peak_memory_mib = peakMemoryMiB();
     return r;
 }
 
@@ -560,6 +635,13 @@ std::string metricsJson(const SlamResult& r)
         {"max_particles", std::to_string(r.max_particles)},
         {"filter_cpu_s", num(r.filter_cpu_s)},
         {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
+        {"mean_nees", num(r.mean_nees)},
+        {"landmark_rmse_m", num(r.landmark_rmse_m)},
+        {"landmarks_matched", std::to_string(r.landmarks_matched)},
+        {"landmarks_missed", std::to_string(r.landmarks_missed)},
+        {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
+        {"peak_memory_mib", num(r.peak_memory_mib)},
+        {"note", quoted(r.note)},
     };
     std::string out = "{\n";
     for (size_t i = 0; i < kv.size(); i++)

@@ -131,6 +131,10 @@ public:
     const FastSlamParticle& bestParticle() const;
     /** Weighted mean pose (circular mean for the heading). */
     TPose2D weightedMeanPose() const;
+    /** Weighted covariance of the particle poses about weightedMeanPose() (heading deviations
+     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i d_i
+     * d_i^T [m^2, rad^2]. Zero when all particles coincide. */
+    Matrix3 weightedPoseCovariance() const;
     /** Log-weights of all particles. */
     std::vector<double> logWeights() const;
 

@@ -29,7 +29,8 @@ enum class PoseEstimate
 enum class Method
 {
     FastSLAM,  //!< acslam's particle filter, algorithm from [FastSLAM] algorithm
-    MRPT_EKF   //!< MRPT's CRangeBearingKFSLAM2D, options from [MRPT_EKF]
+    MRPT_EKF,  //!< MRPT's CRangeBearingKFSLAM2D, options from [MRPT_EKF]
+    MRPT_RBPF  //!< MRPT's grid-map CMetricMapBuilderRBPF on the laser, options [MRPT_RBPF]
 };
 
 /** Options of a run, INI section [SLAM_App]. Relative paths are resolved against the INI
@@ -43,7 +44,8 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     std::string ground_truth;  //!< robot path, per step or timestamped (optional)
     GroundTruthFormat ground_truth_format = GroundTruthFormat::Auto;
     GroundTruthAlignment ground_truth_alignment = GroundTruthAlignment::None;
-    double ground_truth_max_gap = 1.0;   //!< [s] TUM: no truth between samples further apart
+    double ground_truth_max_gap = 1.0;  //!< [s] TUM: no truth between samples further apart
+    double landmark_gate = 1.0;  //!< [m] an estimate farther from every true landmark is spurious
     bool ground_truth_has_yaw = true;    //!< false: position only (GPS)
     std::string ground_truth_landmarks;  //!< true landmarks (optional), ground truth's frame
     uint32_t random_seed = 1;            //!< seed of the filter's random stream
@@ -61,6 +63,7 @@ struct SlamConfig
     mrpt::bayes::CParticleFilter::TParticleFilterOptions pf;
     FastSlamPdf::TOptions slam;
     EkfSlamOptions ekf;
+    RbpfSlamOptions rbpf;  //!< random_seed is taken from run.random_seed
 
     /** The method's name: the [FastSLAM] algorithm, or MRPT_EKF. */
     std::string methodName() const;
@@ -77,14 +80,16 @@ struct SlamConfig
 /** What one step of a run reports. */
 struct StepRecord
 {
-    double time = 0;       //!< timestamp [s], or the step index when the rawlog has none
-    TPose2D pose;          //!< estimate (see PoseEstimate)
-    size_t particles = 0;  //!< particle count during the step
-    double ess = 0;        //!< effective sample size after weighting (eq. 9)
-    size_t landmarks = 0;  //!< landmarks in the best particle
-    double cpu_s = 0;      //!< filter CPU time of the step [s]
+    double time = 0;                  //!< timestamp [s], or the step index when the rawlog has none
+    TPose2D pose;                     //!< estimate (see PoseEstimate)
+    size_t particles = 0;             //!< particle count during the step
+    double ess = 0;                   //!< effective sample size after weighting (eq. 9)
+    size_t landmarks = 0;             //!< landmarks in the best particle
+    double cpu_s = 0;                 //!< filter CPU time of the step [s]
+    std::optional<Matrix3> pose_cov;  //!< the estimate's covariance, where the method has one
     std::optional<double> position_error_m;  //!< vs ground truth
     std::optional<double> yaw_error_rad;
+    std::optional<double> nees;  //!< pose NEES (with yaw) or position NEES (without)
 };
 
 /** Result of a run. */
@@ -108,6 +113,12 @@ struct SlamResult
     double final_position_error_m = 0, yaw_rmse_deg = 0, odometry_position_rmse_m = 0;
     double mean_particles = 0, filter_cpu_s = 0;
     size_t min_particles = 0, max_particles = 0;
+    double mean_nees = 0;        //!< over the steps with truth and a covariance; NaN: none
+    double landmark_rmse_m = 0;  //!< after matching estimated to true landmarks; NaN: none
+    size_t landmarks_matched = 0, landmarks_missed = 0, landmarks_spurious = 0;
+    double peak_memory_mib = 0;           //!< of the whole process after the run
+    std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
+    std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
 };
 
 /** What a run reads, loaded once (a comparison runs many seeds on it). */
@@ -165,6 +176,7 @@ std::vector<TPose2D> odometryPath(const Rawlog& rawlog);
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Method)
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::FastSLAM, "FastSLAM");
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_EKF, "MRPT_EKF");
+MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_RBPF, "MRPT_RBPF");
 MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PoseEstimate)
