@@ -13,6 +13,7 @@ add_library(acslam
   src/Simulator.cpp
   src/MrptBaselines.cpp
   src/SlamRun.cpp
+  src/Compare.cpp
   src/Figures.cpp
   src/SlamApp.cpp
 )

@@ -11,6 +11,7 @@ add_executable(acslam_tests
   test_figures.cpp
   test_ground_truth.cpp
   test_metrics.cpp
+  test_compare.cpp
   test_slam.cpp
   test_importers.cpp
 )

@@ -2,6 +2,7 @@
 /** @file SlamApp.cpp
  * @brief Command-line parsing and dispatch of acslam-cli.
  */
+#include <acslam/Compare.h>
 #include <acslam/Importers.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
@@ -11,6 +12,7 @@
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/system/filesystem.h>
 
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -317,6 +319,49 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
            << " odometry-only steps inserted: " << prefix << ".rawlog\n";
     };
 }
+
+std::function<void(std::ostream&)> parseCompare(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli compare: every method on every dataset and seed", ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini", "comparison INI ([Compare] and dataset sections)",
+                                     true, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> seeds("", "seeds", "seeds A..B (overrides [Compare] seeds)", false,
+                                       "", "A..B", cmd);
+    TCLAP::ValueArg<std::string> shard(
+        "", "shard", "run only shard K of N (jobs i with i mod N = K-1)", false, "1/1", "K/N", cmd);
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
+    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    IniFile f = loadIni(ini.getValue());
+    if (seeds.isSet()) f.content.write("Compare", "seeds", seeds.getValue());
+    const CompareOptions opts = CompareOptions::fromIni(f.content, f.dir);
+    const Shard sh = Shard::parse(shard.getValue());
+    return [opts, sh, dir = out.getValue()](std::ostream& o)
+    {
+        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0)
+          << "tables and figures in " << dir << "\n";
+    };
+}
+
+std::function<void(std::ostream&)> parseMerge(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli merge: tables and figures of several compare shards", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
+    TCLAP::ValueArg<std::string> reference("", "reference",
+                                           "method of the ratio columns (default: the shards')",
+                                           false, "", "METHOD", cmd);
+    TCLAP::UnlabeledMultiArg<std::string> dirs("dirs", "compare output folders (shards)", true,
+                                               "DIR", cmd);
+    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string ref = reference.getValue();
+    if (ref.empty())
+    {
+        std::ifstream f(dirs.getValue().front() + "/reference.txt");
+        if (!(f >> ref)) ref = "FastSLAM2";
+    }
+    return [inputs = dirs.getValue(), ref, dir = out.getValue()](std::ostream& o)
+    { o << renderReport(inputs, dir, ref) << "tables and figures in " << dir << "\n"; };
+}
 }  // namespace
 
 SlamApp::SlamApp() : mrpt::system::COutputLogger("acslam") {}
@@ -339,6 +384,10 @@ std::string SlamApp::usage()
            "  acslam-cli import victoria-park --dir DIR --out PREFIX\n"
            "  acslam-cli import mrclam --dir DIR [--robot N] [--hide-ids] --out PREFIX\n"
            "      Converts a raw dataset (../shared/datasets) to PREFIX.rawlog + ground truth.\n"
+           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] --out DIR\n"
+           "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
+           "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
+           "      The tables and figures of several compare shards together.\n"
            "  acslam-cli COMMAND --help\n"
            "      Options of one command.\n";
 }
@@ -355,6 +404,10 @@ void SlamApp::initialize(int argc, const char* const* argv)
         m_job = parseSimulate(argc, argv);
     else if (command == "import")
         m_job = parseImport(argc, argv);
+    else if (command == "compare")
+        m_job = parseCompare(argc, argv);
+    else if (command == "merge")
+        m_job = parseMerge(argc, argv);
     else
         throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
 }

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Compare.h
+ * @brief Monte Carlo comparison of SLAM methods over datasets and seeds, shardable: every run's
+ * metrics and per-step errors go to CSV files, from which the tables (the paper's Tables 1 and
+ * 2) and figures (Figs. 2 and 3, particle count) are rebuilt, for one shard or many merged.
+ */
+#pragma once
+
+#include <acslam/SlamRun.h>
+
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace acslam
+{
+/** One method of a comparison: `NAME` or `NAME@N` (N particles) or `NAME@ACSLAM` (the mean
+ * particle count of ACSLAM's run on the same dataset and seed, rounded, as the paper did). */
+struct MethodSpec
+{
+    std::string label;       //!< as written, e.g. "FastSLAM2@ACSLAM"
+    std::string name;        //!< FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF
+    unsigned particles = 0;  //!< 0: the dataset INI's count
+    bool particlesFromAcslam = false;
+};
+
+/** One dataset of a comparison, from section [NAME] of the comparison INI. */
+struct DatasetSpec
+{
+    std::string name;
+    std::string ini;        //!< run INI ([SLAM_App], [PF_options], [FastSLAM], ...), resolved
+    bool simulate = false;  //!< true: re-simulate its [Simulator] with noise seed = run seed
+};
+
+/** Section [Compare] of a comparison INI and the dataset sections it names. */
+struct CompareOptions
+{
+    std::vector<DatasetSpec> datasets;
+    std::vector<MethodSpec> methods;
+    uint32_t first_seed = 1, last_seed = 1;
+    std::string reference = "FastSLAM2";  //!< label of the method the ratio columns divide by
+    uint32_t figure_seed = 0;             //!< seed whose maps Fig. 2 draws (0: the first)
+
+    /** Reads [Compare] (`datasets`, `methods`, `seeds = A..B`, `reference`, `figure_seed`) and
+     * one section per dataset (`ini`, `simulate`). Throws naming the section and key. */
+    static CompareOptions fromIni(const mrpt::config::CConfigFileBase& ini,
+                                  const std::string& baseDir);
+};
+
+/** A shard "K/N": runs whose job index i (datasets x seeds) has i mod N = K - 1. */
+struct Shard
+{
+    unsigned index = 1, count = 1;
+    static Shard parse(const std::string& text);  //!< throws std::invalid_argument
+};
+
+/** Runs every (dataset, seed) job of `shard`, every method on it, writing into `outDir`:
+ * runs.csv, steps.csv and the Fig. 2 data of figure_seed (maps/), then the tables and
+ * figures (see renderReport). With `progressBar`, a bar with the runs done and the ETA is
+ * redrawn on `progress` (meant for a terminal). Returns the localization table (Markdown). */
+std::string runComparison(const CompareOptions& options, const Shard& shard,
+                          const std::string& outDir, std::ostream& progress, bool progressBar);
+
+/** Rebuilds table_localization.{md,csv}, table_runtime.{md,csv} and the figures in `outDir`
+ * (fig2_DATASET_METHOD.png, fig3_error_vs_step_DATASET.png, fig_particles_DATASET.png)
+ * from the runs.csv, steps.csv and maps/ of `inputDirs` (one or many shards). A run (dataset,
+ * method, seed) found twice is an error. Returns the localization table as Markdown. */
+std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
+                         const std::string& reference);
+
+}  // namespace acslam

@@ -1,0 +1,798 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Compare.cpp
+ * @brief acslam-cli compare / merge: runs, CSV records, tables and figures.
+ */
+#include <acslam/Compare.h>
+#include <acslam/Figures.h>
+#include <acslam/Simulator.h>
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/system/filesystem.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "detail/ini.h"
+
+namespace acslam
+{
+namespace
+{
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kSection = "Compare";
+
+std::vector<std::string> splitList(const std::string& v)
+{
+    std::vector<std::string> out;
+    std::string cur;
+    for (char c : v + ",")
+    {
+        if (c == ',' || c == ' ' || c == '\t')
+        {
+            if (!cur.empty()) out.push_back(cur);
+            cur.clear();
+        }
+        else
+            cur += c;
+    }
+    return out;
+}
+
+std::string num(double x)
+{
+    if (!std::isfinite(x)) return "nan";
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.9g", x);
+    return buf;
+}
+
+double toDouble(const std::string& s)
+{
+    if (s.empty() || s == "nan") return kNaN;
+    return std::strtod(s.c_str(), nullptr);
+}
+
+bool isAlgorithm(const std::string& n)
+{
+    return n == "FastSLAM1" || n == "FastSLAM2" || n == "CESLAM" || n == "ACSLAM";
+}
+
+MethodSpec parseMethod(const std::string& token)
+{
+    MethodSpec m;
+    m.label = token;
+    const auto at = token.find('@');
+    m.name = token.substr(0, at);
+    const auto bad = [&](const std::string& why)
+    { throw std::invalid_argument("INI [Compare] methods: '" + token + "': " + why); };
+    if (!isAlgorithm(m.name) && m.name != "MRPT_EKF" && m.name != "MRPT_RBPF")
+        bad("unknown method (FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF)");
+    if (at == std::string::npos) return m;
+    const std::string p = token.substr(at + 1);
+    if (m.name == "ACSLAM" || m.name == "MRPT_EKF")
+        bad("no particle count for ACSLAM (min/max_particles) or MRPT_EKF");
+    if (p == "ACSLAM")
+    {
+        m.particlesFromAcslam = true;
+        return m;
+    }
+    char* end = nullptr;
+    const long n = std::strtol(p.c_str(), &end, 10);
+    if (p.empty() || *end != '\0' || n < 1 || n > 100000)
+        bad("particles after @ must be a positive integer or ACSLAM");
+    m.particles = static_cast<unsigned>(n);
+    return m;
+}
+
+std::string resolvePath(const std::string& p, const std::string& baseDir)
+{
+    if (p.empty() || p.front() == '/') return p;
+    return baseDir + "/" + p;
+}
+
+/** A CSV file read into rows of named fields. */
+struct Table
+{
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+    size_t col(const std::string& name, const std::string& file) const
+    {
+        const auto it = std::find(header.begin(), header.end(), name);
+        if (it == header.end()) throw std::runtime_error(file + ": no column '" + name + "'");
+        return static_cast<size_t>(it - header.begin());
+    }
+};
+
+std::vector<std::string> splitCsv(const std::string& line)
+{
+    std::vector<std::string> out;
+    std::string cur;
+    for (char c : line)
+        if (c == ',')
+            out.push_back(cur), cur.clear();
+        else if (c != '\r')
+            cur += c;
+    out.push_back(cur);
+    return out;
+}
+
+Table readCsv(const std::string& path)
+{
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error(path + ": no such file (not a compare output folder?)");
+    Table t;
+    std::string line;
+    if (!std::getline(f, line)) throw std::runtime_error(path + ": empty");
+    t.header = splitCsv(line);
+    for (size_t n = 2; std::getline(f, line); n++)
+    {
+        if (line.empty()) continue;
+        t.rows.push_back(splitCsv(line));
+        if (t.rows.back().size() != t.header.size())
+            throw std::runtime_error(path + ":" + std::to_string(n) + ": " +
+                                     std::to_string(t.rows.back().size()) + " fields, header has " +
+                                     std::to_string(t.header.size()));
+    }
+    return t;
+}
+
+std::string csvSafe(std::string s)
+{
+    std::replace(s.begin(), s.end(), ',', ';');
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// What one run records
+// ---------------------------------------------------------------------------------------------
+const std::vector<std::string> kRunColumns = {"dataset",
+                                              "method",
+                                              "seed",
+                                              "steps",
+                                              "evaluated_steps",
+                                              "mean_position_error_m",
+                                              "position_rmse_m",
+                                              "final_position_error_m",
+                                              "yaw_rmse_deg",
+                                              "odometry_position_rmse_m",
+                                              "landmark_rmse_m",
+                                              "landmarks_estimated",
+                                              "landmarks_matched",
+                                              "landmarks_missed",
+                                              "landmarks_spurious",
+                                              "mean_nees",
+                                              "mean_particles",
+                                              "min_particles",
+                                              "max_particles",
+                                              "filter_cpu_s",
+                                              "filter_cpu_ms_per_step",
+                                              "peak_memory_mib",
+                                              "note"};
+
+std::vector<std::string> runRow(const std::string& dataset, const std::string& method,
+                                uint32_t seed, const SlamResult& r)
+{
+    return {dataset,
+            method,
+            std::to_string(seed),
+            std::to_string(r.steps.size()),
+            std::to_string(r.evaluated_steps),
+            num(r.mean_position_error_m),
+            num(r.position_rmse_m),
+            num(r.final_position_error_m),
+            num(r.yaw_rmse_deg),
+            num(r.odometry_position_rmse_m),
+            num(r.landmark_rmse_m),
+            std::to_string(r.landmarks.size()),
+            std::to_string(r.landmarks_matched),
+            std::to_string(r.landmarks_missed),
+            std::to_string(r.landmarks_spurious),
+            num(r.mean_nees),
+            num(r.mean_particles),
+            std::to_string(r.min_particles),
+            std::to_string(r.max_particles),
+            num(r.filter_cpu_s),
+            num(1e3 * r.filter_cpu_s / static_cast<double>(r.steps.size())),
+            num(r.peak_memory_mib),
+            csvSafe(r.note)};
+}
+
+void appendCsv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<std::string>>& rows)
+{
+    const bool fresh = !mrpt::system::fileExists(path);
+    std::ofstream f(path, std::ios::app);
+    if (!f) throw std::runtime_error(path + ": cannot write");
+    const auto line = [&](const std::vector<std::string>& v)
+    {
+        for (size_t i = 0; i < v.size(); i++) f << (i ? "," : "") << v[i];
+        f << "\n";
+    };
+    if (fresh) line(header);
+    for (const auto& r : rows) line(r);
+}
+
+/** The data of Fig. 2 for one run, in the estimates' frame. */
+MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::string& title)
+{
+    MapFigure f;
+    f.title = title;
+    for (const auto& g : r.groundTruth)
+        if (g) f.truePath.push_back(*g);
+    for (const auto& s : r.steps) f.estimatedPath.push_back(s.pose);
+    f.particles = r.finalParticles;
+    const bool haveTruth = !r.groundTruth.empty() && r.groundTruth.back();
+    f.robot = haveTruth ? *r.groundTruth.back() : r.steps.back().pose;
+    for (const auto& l : r.trueLandmarks) f.trueLandmarks.emplace_back(l.x, l.y);
+    f.estimatedLandmarks = r.landmarks;
+    f.note = r.note;
+    // The last step's rays from the robot: laser hits, or else the landmark measurements.
+    const auto& frame = *in.rawlog.steps.back().frame;
+    if (const auto scan = frame.getObservationByClass<mrpt::obs::CObservation2DRangeScan>())
+    {
+        const TPose2D l =
+            compose(f.robot, {scan->sensorPose.x(), scan->sensorPose.y(), scan->sensorPose.yaw()});
+        const size_t n = scan->getScanSize();
+        for (size_t i = 0; i < n; i++)
+        {
+            if (!scan->getScanRangeValidity(i)) continue;
+            const double a =
+                l.phi - scan->aperture / 2 + scan->aperture * i / std::max<size_t>(1, n - 1);
+            const double rr = scan->getScanRange(i);
+            f.sensorRays.emplace_back(l.x + rr * std::cos(a), l.y + rr * std::sin(a));
+        }
+    }
+    else if (const auto br = frame.getObservationByClass<mrpt::obs::CObservationBearingRange>())
+    {
+        const auto& sp = br->sensorLocationOnRobot;
+        const TPose2D s = compose(f.robot, {sp.x(), sp.y(), sp.yaw()});
+        for (const auto& m : br->sensedData)
+            f.sensorRays.emplace_back(s.x + m.range * std::cos(s.phi + m.yaw),
+                                      s.y + m.range * std::sin(s.phi + m.yaw));
+    }
+    return f;
+}
+
+void saveMapFigure(const MapFigure& f, const std::string& path)
+{
+    std::ofstream o(path);
+    if (!o) throw std::runtime_error(path + ": cannot write");
+    o.precision(9);
+    o << "title " << f.title << "\nnote " << f.note << "\n";
+    o << "robot " << f.robot.x << " " << f.robot.y << " " << f.robot.phi << "\n";
+    for (const auto& p : f.truePath) o << "T " << p.x << " " << p.y << " " << p.phi << "\n";
+    for (const auto& p : f.estimatedPath) o << "E " << p.x << " " << p.y << " " << p.phi << "\n";
+    for (const auto& p : f.particles) o << "P " << p.x << " " << p.y << " " << p.phi << "\n";
+    for (const auto& p : f.trueLandmarks) o << "L " << p.x() << " " << p.y() << "\n";
+    for (const auto& l : f.estimatedLandmarks)
+        o << "M " << l.mean.x() << " " << l.mean.y() << " " << l.cov(0, 0) << " " << l.cov(0, 1)
+          << " " << l.cov(1, 1) << "\n";
+    for (const auto& p : f.sensorRays) o << "R " << p.x() << " " << p.y() << "\n";
+}
+
+MapFigure loadMapFigure(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot read");
+    MapFigure f;
+    std::string line;
+    while (std::getline(in, line))
+    {
+        const auto sp = line.find(' ');
+        const std::string key = line.substr(0, sp);
+        const std::string rest = sp == std::string::npos ? "" : line.substr(sp + 1);
+        std::istringstream s(rest);
+        double a = 0, b = 0, c = 0, d = 0, e = 0;
+        if (key == "title")
+            f.title = rest;
+        else if (key == "note")
+            f.note = rest;
+        else if (key == "robot" && (s >> a >> b >> c))
+            f.robot = {a, b, c};
+        else if ((key == "T" || key == "E" || key == "P") && (s >> a >> b >> c))
+            (key == "T"   ? f.truePath
+             : key == "E" ? f.estimatedPath
+                          : f.particles)
+                .push_back({a, b, c});
+        else if (key == "L" && (s >> a >> b))
+            f.trueLandmarks.emplace_back(a, b);
+        else if (key == "R" && (s >> a >> b))
+            f.sensorRays.emplace_back(a, b);
+        else if (key == "M" && (s >> a >> b >> c >> d >> e))
+        {
+            Landmark l;
+            l.mean = {a, b};
+            l.cov << c, d, d, e;
+            f.estimatedLandmarks.push_back(l);
+        }
+        else if (!line.empty())
+            throw std::runtime_error(path + ": malformed line '" + line + "'");
+    }
+    return f;
+}
+
+std::string fileSafe(std::string s)
+{
+    for (char& c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+    return s;
+}
+
+std::string duration(double s)
+{
+    char buf[32];
+    const int t = static_cast<int>(std::lround(s));
+    if (t >= 3600)
+        std::snprintf(buf, sizeof(buf), "%dh%02dm", t / 3600, (t % 3600) / 60);
+    else
+        std::snprintf(buf, sizeof(buf), "%dm%02ds", t / 60, t % 60);
+    return buf;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Options
+// ---------------------------------------------------------------------------------------------
+CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
+                                       const std::string& baseDir)
+{
+    using detail::requireKey;
+    if (!ini.sectionExists(kSection)) throw std::invalid_argument("INI has no [Compare] section");
+    {
+        std::vector<std::string> keys;
+        ini.getAllKeys(kSection, keys);
+        const std::set<std::string> known = {"datasets", "methods", "seeds", "reference",
+                                             "figure_seed"};
+        for (const auto& k : keys)
+            requireKey(known.count(k) > 0, kSection, k, ini.read_string(kSection, k, ""),
+                       "unknown key (datasets, methods, seeds, reference, figure_seed)");
+    }
+    CompareOptions o;
+    const std::string ds = ini.read_string(kSection, "datasets", "");
+    requireKey(!splitList(ds).empty(), kSection, "datasets", ds, "name at least one dataset");
+    for (const auto& name : splitList(ds))
+    {
+        requireKey(ini.sectionExists(name), kSection, "datasets", ds,
+                   "no section [" + name + "] for dataset '" + name + "'");
+        std::vector<std::string> keys;
+        ini.getAllKeys(name, keys);
+        for (const auto& k : keys)
+            requireKey(k == "ini" || k == "simulate", name, k, ini.read_string(name, k, ""),
+                       "unknown key (ini, simulate)");
+        DatasetSpec d;
+        d.name = name;
+        d.ini = resolvePath(ini.read_string(name, "ini", ""), baseDir);
+        requireKey(!d.ini.empty(), name, "ini", d.ini, "the dataset's run INI is required");
+        requireKey(mrpt::system::fileExists(d.ini), name, "ini", d.ini, "no such file");
+        d.simulate = detail::readBool(ini, name, "simulate", false);
+        o.datasets.push_back(d);
+    }
+    const std::string ms = ini.read_string(kSection, "methods", "");
+    requireKey(!splitList(ms).empty(), kSection, "methods", ms, "name at least one method");
+    bool acslamSeen = false;
+    for (const auto& t : splitList(ms))
+    {
+        o.methods.push_back(parseMethod(t));
+        requireKey(!o.methods.back().particlesFromAcslam || acslamSeen, kSection, "methods", ms,
+                   "'" + t + "' needs ACSLAM listed before it");
+        acslamSeen = acslamSeen || o.methods.back().name == "ACSLAM";
+    }
+    const std::string seeds = ini.read_string(kSection, "seeds", "1");
+    {
+        const auto dots = seeds.find("..");
+        char* e1 = nullptr;
+        char* e2 = nullptr;
+        const std::string a = seeds.substr(0, dots);
+        const std::string b = dots == std::string::npos ? a : seeds.substr(dots + 2);
+        const long x = std::strtol(a.c_str(), &e1, 10), y = std::strtol(b.c_str(), &e2, 10);
+        requireKey(!a.empty() && !b.empty() && *e1 == '\0' && *e2 == '\0' && x >= 0 && y >= x,
+                   kSection, "seeds", seeds, "must be N or A..B with 0 <= A <= B");
+        o.first_seed = static_cast<uint32_t>(x), o.last_seed = static_cast<uint32_t>(y);
+    }
+    o.reference = ini.read_string(kSection, "reference", o.reference);
+    o.figure_seed = detail::readUnsigned(ini, kSection, "figure_seed", o.first_seed);
+    return o;
+}
+
+Shard Shard::parse(const std::string& text)
+{
+    Shard s;
+    unsigned k = 0, n = 0;
+    char extra = 0;
+    if (std::sscanf(text.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n < 1 || k < 1 || k > n)
+        throw std::invalid_argument("--shard " + text + ": must be K/N with 1 <= K <= N");
+    s.index = k, s.count = n;
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Running
+// ---------------------------------------------------------------------------------------------
+std::string runComparison(const CompareOptions& o, const Shard& shard, const std::string& outDir,
+                          std::ostream& progress, bool progressBar)
+{
+    namespace fs = std::filesystem;
+    fs::create_directories(fs::path(outDir) / "maps");
+    for (const char* f : {"runs.csv", "steps.csv"}) fs::remove(fs::path(outDir) / f);
+    {
+        std::ofstream f(outDir + "/reference.txt");
+        f << o.reference << "\n";
+    }
+    struct Job
+    {
+        size_t dataset;
+        uint32_t seed;
+    };
+    std::vector<Job> jobs;
+    size_t index = 0;
+    for (size_t d = 0; d < o.datasets.size(); d++)
+        for (uint32_t s = o.first_seed; s <= o.last_seed; s++, index++)
+            if (index % shard.count == shard.index - 1) jobs.push_back({d, s});
+
+    const size_t total = jobs.size() * o.methods.size();
+    size_t done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto report = [&](const std::string& what)
+    {
+        if (!progressBar) return;
+        const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double eta = done > 0 ? el * (total - done) / done : 0;
+        const int width = 30, filled = total ? static_cast<int>(width * done / total) : width;
+        progress << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+                 << done << "/" << total << " runs, " << duration(el) << " elapsed, ETA "
+                 << (done ? duration(eta) : std::string("?")) << "  " << what << "        "
+                 << std::flush;
+    };
+
+    std::vector<SlamConfig> base(o.datasets.size());
+    std::vector<std::optional<RunInputs>> replay(o.datasets.size());
+    for (size_t d = 0; d < o.datasets.size(); d++)
+    {
+        const mrpt::config::CConfigFile ini(o.datasets[d].ini);
+        base[d] = SlamConfig::fromIni(ini, mrpt::system::extractFileDirectory(o.datasets[d].ini));
+    }
+    for (const Job& job : jobs)
+    {
+        const DatasetSpec& ds = o.datasets[job.dataset];
+        RunInputs simulated;
+        const RunInputs* in = nullptr;
+        if (ds.simulate)
+        {
+            const mrpt::config::CConfigFile ini(ds.ini);
+            SimulatorOptions so;
+            so.loadFromConfigFile(ini, "Simulator");
+            so.base_dir = mrpt::system::extractFileDirectory(ds.ini);
+            so.random_seed = job.seed;
+            simulated = runInputsOf(Simulator(so).run(), ds.name);
+            in = &simulated;
+        }
+        else
+        {
+            if (!replay[job.dataset]) replay[job.dataset] = loadRunInputs(base[job.dataset]);
+            in = &*replay[job.dataset];
+        }
+        double acslamParticles = 0;
+        std::vector<std::vector<std::string>> runs, steps;
+        for (const MethodSpec& m : o.methods)
+        {
+            report(ds.name + " seed " + std::to_string(job.seed) + " " + m.label);
+            SlamConfig c = base[job.dataset];
+            c.run.random_seed = job.seed;
+            if (isAlgorithm(m.name))
+            {
+                c.run.method = Method::FastSLAM;
+                mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(m.name, c.slam.algorithm);
+                if (m.particles) c.pf.sampleSize = m.particles;
+                if (m.particlesFromAcslam)
+                    c.pf.sampleSize =
+                        static_cast<unsigned>(std::max(1.0, std::round(acslamParticles)));
+                if (m.name == "ACSLAM")
+                    c.pf.sampleSize = std::clamp<unsigned>(c.pf.sampleSize, c.slam.min_particles,
+                                                           c.slam.max_particles);
+            }
+            else if (m.name == "MRPT_EKF")
+                c.run.method = Method::MRPT_EKF;
+            else
+            {
+                c.run.method = Method::MRPT_RBPF;
+                if (m.particles) c.rbpf.particles = m.particles;
+                if (m.particlesFromAcslam)
+                    c.rbpf.particles =
+                        static_cast<unsigned>(std::max(1.0, std::round(acslamParticles)));
+            }
+            const SlamResult r = runSlam(c, *in);
+            if (m.name == "ACSLAM") acslamParticles = r.mean_particles;
+            runs.push_back(runRow(ds.name, m.label, job.seed, r));
+            for (size_t k = 0; k < r.steps.size(); k++)
+            {
+                const auto& s = r.steps[k];
+                steps.push_back({ds.name, m.label, std::to_string(job.seed), std::to_string(k),
+                                 s.position_error_m ? num(*s.position_error_m) : "nan",
+                                 std::to_string(s.particles), num(s.ess), num(s.cpu_s)});
+            }
+            if (job.seed == o.figure_seed)
+                saveMapFigure(
+                    mapFigureOf(r, *in,
+                                m.label + ", " + ds.name + ", seed " + std::to_string(job.seed)),
+                    outDir + "/maps/" + fileSafe(ds.name) + "__" + fileSafe(m.label) + ".txt");
+            done++;
+        }
+        appendCsv(outDir + "/runs.csv", kRunColumns, runs);
+        appendCsv(
+            outDir + "/steps.csv",
+            {"dataset", "method", "seed", "step", "position_error_m", "particles", "ess", "cpu_s"},
+            steps);
+    }
+    report("done");
+    if (progressBar) progress << "\n";
+    return renderReport({outDir}, outDir, o.reference);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables and figures
+// ---------------------------------------------------------------------------------------------
+namespace
+{
+struct Stat
+{
+    std::vector<double> v;
+    void add(double x)
+    {
+        if (std::isfinite(x)) v.push_back(x);
+    }
+    double mean() const
+    {
+        if (v.empty()) return kNaN;
+        double s = 0;
+        for (double x : v) s += x;
+        return s / static_cast<double>(v.size());
+    }
+    double stdev() const
+    {
+        if (v.size() < 2) return v.empty() ? kNaN : 0.0;
+        const double m = mean();
+        double s = 0;
+        for (double x : v) s += (x - m) * (x - m);
+        return std::sqrt(s / static_cast<double>(v.size() - 1));
+    }
+    double min() const { return v.empty() ? kNaN : *std::min_element(v.begin(), v.end()); }
+    double max() const { return v.empty() ? kNaN : *std::max_element(v.begin(), v.end()); }
+};
+
+std::string pm(const Stat& s, const char* fmt = "%.4f")
+{
+    if (s.v.empty()) return "-";
+    char a[32], b[32];
+    std::snprintf(a, sizeof(a), fmt, s.mean());
+    std::snprintf(b, sizeof(b), fmt, s.stdev());
+    return std::string(a) + " +- " + b;
+}
+
+std::string fixed(double x, const char* fmt = "%.3f")
+{
+    if (!std::isfinite(x)) return "-";
+    char a[32];
+    std::snprintf(a, sizeof(a), fmt, x);
+    return a;
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+    std::ofstream f(path);
+    f << text;
+    if (!f) throw std::runtime_error(path + ": cannot write");
+}
+}  // namespace
+
+std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
+                         const std::string& reference)
+{
+    namespace fs = std::filesystem;
+    fs::create_directories(outDir);
+    // Runs, checked for duplicates; datasets and methods in order of appearance.
+    std::vector<std::string> datasets, methods;
+    std::map<std::string, std::map<std::string, std::map<std::string, Stat>>> stats;
+    std::map<std::string, std::string> notes;
+    std::set<std::string> seen;
+    std::vector<std::vector<std::string>> allRuns;
+    for (const auto& dir : inputDirs)
+    {
+        const std::string path = dir + "/runs.csv";
+        const Table t = readCsv(path);
+        if (t.header != kRunColumns)
+            throw std::runtime_error(path + ": unexpected columns (written by another version?)");
+        for (const auto& row : t.rows)
+        {
+            const std::string key = row[0] + "|" + row[1] + "|" + row[2];
+            if (!seen.insert(key).second)
+                throw std::runtime_error(path + ": run " + row[0] + " / " + row[1] + " / seed " +
+                                         row[2] + " is also in another input (overlapping shards)");
+            if (std::find(datasets.begin(), datasets.end(), row[0]) == datasets.end())
+                datasets.push_back(row[0]);
+            if (std::find(methods.begin(), methods.end(), row[1]) == methods.end())
+                methods.push_back(row[1]);
+            for (size_t i = 3; i + 1 < kRunColumns.size(); i++)
+                stats[row[0]][row[1]][kRunColumns[i]].add(toDouble(row[i]));
+            if (!row.back().empty()) notes[row[0] + "|" + row[1]] = row.back();
+            allRuns.push_back(row);
+        }
+    }
+    // runs.csv of the merged set (sorted), unless writing onto the only input.
+    std::sort(allRuns.begin(), allRuns.end(),
+              [](const auto& a, const auto& b)
+              {
+                  return std::tie(a[0], a[1]) < std::tie(b[0], b[1]) ||
+                         (std::tie(a[0], a[1]) == std::tie(b[0], b[1]) &&
+                          std::stoul(a[2]) < std::stoul(b[2]));
+              });
+    const bool sameDir = inputDirs.size() == 1 && fs::equivalent(inputDirs[0], outDir);
+    if (!sameDir)
+    {
+        fs::remove(fs::path(outDir) / "runs.csv");
+        appendCsv(outDir + "/runs.csv", kRunColumns, allRuns);
+        writeFile(outDir + "/reference.txt", reference + "\n");
+    }
+
+    // Table 1 (localization) and Table 2 (runtime).
+    std::ostringstream loc, locCsv, rt, rtCsv;
+    loc << "| dataset | method | seeds | mean localization error [m] | localization RMSE [m] | "
+           "RMSE / "
+        << reference
+        << " | final error [m] | yaw RMSE [deg] | landmark RMSE [m] | missed | spurious | "
+           "pose NEES |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    locCsv << "dataset,method,seeds,mean_error_m,mean_error_std_m,rmse_m,rmse_std_m,rmse_ratio,"
+              "final_error_m,yaw_rmse_deg,landmark_rmse_m,missed,spurious,nees\n";
+    rt << "| dataset | method | seeds | particles mean (min..max) | filter CPU [s] | per step [ms] "
+          "| CPU / "
+       << reference << " | peak memory [MiB] |\n|---|---|---|---|---|---|---|---|\n";
+    rtCsv << "dataset,method,seeds,mean_particles,min_particles,max_particles,cpu_s,cpu_std_s,"
+             "ms_per_step,cpu_ratio,peak_memory_mib\n";
+    for (const auto& d : datasets)
+        for (const auto& m : methods)
+        {
+            if (!stats[d].count(m)) continue;
+            auto& s = stats[d][m];
+            auto& ref = stats[d][reference];
+            const size_t n = s["steps"].v.size();
+            const double rmseRatio = stats[d].count(reference) ? s["position_rmse_m"].mean() /
+                                                                     ref["position_rmse_m"].mean()
+                                                               : kNaN;
+            const double cpuRatio = stats[d].count(reference)
+                                        ? s["filter_cpu_s"].mean() / ref["filter_cpu_s"].mean()
+                                        : kNaN;
+            const std::string note =
+                notes.count(d + "|" + m) ? " (" + notes[d + "|" + m] + ")" : "";
+            loc << "| " << d << " | " << m << note << " | " << n << " | "
+                << pm(s["mean_position_error_m"]) << " | " << pm(s["position_rmse_m"]) << " | "
+                << fixed(rmseRatio, "%.2f") << " | " << pm(s["final_position_error_m"]) << " | "
+                << pm(s["yaw_rmse_deg"], "%.2f") << " | " << pm(s["landmark_rmse_m"]) << " | "
+                << fixed(s["landmarks_missed"].mean(), "%.1f") << " | "
+                << fixed(s["landmarks_spurious"].mean(), "%.1f") << " | "
+                << fixed(s["mean_nees"].mean(), "%.3g") << " |\n";
+            locCsv << d << "," << m << "," << n << "," << num(s["mean_position_error_m"].mean())
+                   << "," << num(s["mean_position_error_m"].stdev()) << ","
+                   << num(s["position_rmse_m"].mean()) << "," << num(s["position_rmse_m"].stdev())
+                   << "," << num(rmseRatio) << "," << num(s["final_position_error_m"].mean()) << ","
+                   << num(s["yaw_rmse_deg"].mean()) << "," << num(s["landmark_rmse_m"].mean())
+                   << "," << num(s["landmarks_missed"].mean()) << ","
+                   << num(s["landmarks_spurious"].mean()) << "," << num(s["mean_nees"].mean())
+                   << "\n";
+            rt << "| " << d << " | " << m << " | " << n << " | "
+               << fixed(s["mean_particles"].mean(), "%.1f") << " ("
+               << fixed(s["min_particles"].min(), "%.0f") << ".."
+               << fixed(s["max_particles"].max(), "%.0f") << ") | " << pm(s["filter_cpu_s"], "%.3f")
+               << " | " << fixed(s["filter_cpu_ms_per_step"].mean(), "%.3f") << " | "
+               << fixed(cpuRatio, "%.2f") << " | " << fixed(s["peak_memory_mib"].max(), "%.0f")
+               << " |\n";
+            rtCsv << d << "," << m << "," << n << "," << num(s["mean_particles"].mean()) << ","
+                  << num(s["min_particles"].min()) << "," << num(s["max_particles"].max()) << ","
+                  << num(s["filter_cpu_s"].mean()) << "," << num(s["filter_cpu_s"].stdev()) << ","
+                  << num(s["filter_cpu_ms_per_step"].mean()) << "," << num(cpuRatio) << ","
+                  << num(s["peak_memory_mib"].max()) << "\n";
+        }
+    writeFile(outDir + "/table_localization.md", loc.str());
+    writeFile(outDir + "/table_localization.csv", locCsv.str());
+    writeFile(outDir + "/table_runtime.md", rt.str());
+    writeFile(outDir + "/table_runtime.csv", rtCsv.str());
+
+    // Per-step series: error of every method (Fig. 3), ACSLAM's particles and ESS.
+    struct PerStep
+    {
+        std::vector<Stat> error, particles, ess;
+        void grow(size_t k)
+        {
+            if (error.size() <= k) error.resize(k + 1), particles.resize(k + 1), ess.resize(k + 1);
+        }
+    };
+    std::map<std::string, std::map<std::string, PerStep>> per;
+    std::vector<std::vector<std::string>> allSteps;
+    std::vector<std::string> stepHeader;
+    for (const auto& dir : inputDirs)
+    {
+        const std::string path = dir + "/steps.csv";
+        const Table t = readCsv(path);
+        stepHeader = t.header;
+        const size_t cd = t.col("dataset", path), cm = t.col("method", path),
+                     ck = t.col("step", path), ce = t.col("position_error_m", path),
+                     cp = t.col("particles", path), cs = t.col("ess", path);
+        for (const auto& row : t.rows)
+        {
+            auto& ps = per[row[cd]][row[cm]];
+            const size_t k = std::stoul(row[ck]);
+            ps.grow(k);
+            ps.error[k].add(toDouble(row[ce]));
+            ps.particles[k].add(toDouble(row[cp]));
+            ps.ess[k].add(toDouble(row[cs]));
+            if (!sameDir) allSteps.push_back(row);
+        }
+    }
+    if (!sameDir)
+    {
+        fs::remove(fs::path(outDir) / "steps.csv");
+        appendCsv(outDir + "/steps.csv", stepHeader, allSteps);
+    }
+    for (const auto& d : datasets)
+    {
+        std::vector<Series> err;
+        for (const auto& m : methods)
+        {
+            if (!per[d].count(m)) continue;
+            const auto& ps = per[d][m];
+            Series s;
+            s.label = m;
+            for (const auto& e : ps.error)
+            {
+                s.mean.push_back(e.mean());
+                s.low.push_back(e.min());
+                s.high.push_back(e.max());
+            }
+            s.bandLabel =
+                "min..max over " + std::to_string(stats[d][m]["steps"].v.size()) + " seeds";
+            err.push_back(s);
+            if (m == "ACSLAM")
+            {
+                Series count, ess;
+                count.label = "particles (mean over seeds)";
+                ess.label = "ESS after weighting (mean over seeds)";
+                for (size_t k = 0; k < ps.particles.size(); k++)
+                {
+                    count.mean.push_back(ps.particles[k].mean());
+                    ess.mean.push_back(ps.ess[k].mean());
+                }
+                drawLinePlot("ACSLAM particle count and ESS per step, " + d, "step", "particles",
+                             {count, ess}, outDir + "/fig_particles_" + fileSafe(d) + ".png");
+            }
+        }
+        drawLinePlot("Localization error per step, " + d, "step", "position error [m]", err,
+                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png");
+        for (const auto& m : methods)
+            for (const auto& dir : inputDirs)
+            {
+                const std::string map = dir + "/maps/" + fileSafe(d) + "__" + fileSafe(m) + ".txt";
+                if (!mrpt::system::fileExists(map)) continue;
+                drawMapFigure(loadMapFigure(map),
+                              outDir + "/fig2_" + fileSafe(d) + "_" + fileSafe(m) + ".png");
+                if (!sameDir)
+                {
+                    fs::create_directories(fs::path(outDir) / "maps");
+                    fs::copy_file(map, fs::path(outDir) / "maps" / fs::path(map).filename(),
+                                  fs::copy_options::overwrite_existing);
+                }
+                break;
+            }
+    }
+    return loc.str();
+}
+
+}  // namespace acslam
