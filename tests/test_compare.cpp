@@ -4,6 +4,7 @@
  * merged equal the whole run, and bad comparison INIs.
  */
 #include <acslam/Compare.h>
+#include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <algorithm>
@@ -154,4 +155,22 @@ TEST_CASE("compare: bad comparison INIs name the section and key", "[compare][ba
     CHECK_THROWS_WITH(Shard::parse("1/x"), Contains("K/N"));
     CHECK_THROWS_WITH(renderReport({dir + "/nothing"}, dir + "/out", "FastSLAM2"),
                       Contains("nothing/runs.csv: no such file"));
+}
+
+TEST_CASE("every ini/ comparison INI loads, with its datasets' run INIs", "[compare]")
+{
+    size_t n = 0;
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(ACSLAM_SOURCE_DIR) + "/ini"))
+    {
+        mrpt::config::CConfigFile ini(e.path().string());
+        if (!ini.sectionExists("Compare")) continue;
+        INFO(e.path());
+        const CompareOptions o = CompareOptions::fromIni(ini, e.path().parent_path().string());
+        CHECK(!o.methods.empty());
+        for (const auto& d : o.datasets)
+            CHECK_NOTHROW(SlamConfig::fromIni(mrpt::config::CConfigFile(d.ini), "."));
+        n++;
+    }
+    CHECK(n >= 4);
 }

@@ -73,6 +73,7 @@ TEST_CASE("every ini/ file loads", "[options]")
         if (e.path().extension() != ".ini") continue;
         INFO(e.path());
         mrpt::config::CConfigFile ini(e.path().string());
+        if (ini.sectionExists("Compare")) continue;  // comparison INIs: test_compare.cpp
         const SlamConfig c = SlamConfig::fromIni(ini, e.path().parent_path().string());
         CHECK(!c.run.rawlog.empty());
         n++;
