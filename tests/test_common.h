@@ -14,6 +14,8 @@
 #include <mrpt/system/filesystem.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace acslam::test
@@ -36,6 +38,15 @@ inline std::string tempDir(const std::string& name)
     const std::string d = mrpt::system::getTempFileName() + "_" + name;
     mrpt::system::createDirectory(d);
     return d;
+}
+
+/** The whole content of a file ("" if it cannot be read). */
+inline std::string slurp(const std::string& path)
+{
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
 }
 
 /** True if `haystack` contains `needle`. */

@@ -19,13 +19,6 @@ using namespace acslam::test;
 
 namespace
 {
-std::string slurp(const std::string& path)
-{
-    std::ifstream f(path);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
 
 /** A 12-step walled room with laser, and a comparison INI over it. */
 std::string writeTinyComparison(const std::string& dir)

@@ -40,13 +40,6 @@ SimulatorOptions noiseFree(const std::string& extra)
     return o;
 }
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream f(path);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
 }  // namespace
 
 TEST_CASE("ray-circle and ray-segment intersections match closed forms", "[simulator]")

@@ -50,13 +50,6 @@ int cli(const std::vector<std::string>& args, std::string& err)
     return rc;
 }
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream f(path);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
 }  // namespace
 
 TEST_CASE("kf-slam_demo: ACSLAM and CESLAM without IDs stay near MRPT's EKF-SLAM", "[slam]")
