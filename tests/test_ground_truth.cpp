@@ -120,3 +120,37 @@ TEST_CASE("bad ground truth: errors name the file and line", "[ground-truth][bad
                           "[SLAM_App]\nground_truth_alignment = Sim3\n")),
                       Contains("[SLAM_App] ground_truth_alignment"));
 }
+
+TEST_CASE("evaluate on hand-made trajectories: known RMSE, mean, final and yaw errors, NEES",
+          "[ground-truth][metrics]")
+{
+    SlamResult r;
+    // Estimates off the truth by 3 m, 4 m and 0 m in x, yaw off by 0.1 rad at step 1.
+    const std::vector<TPose2D> est = {{3, 0, 0}, {5, 0, 0.1}, {2, 0, 0}, {9, 9, 0}};
+    for (const auto& p : est)
+    {
+        StepRecord s;
+        s.pose = p;
+        s.pose_cov = Matrix3(Vector3(4, 1, 1).asDiagonal());
+        r.steps.push_back(s);
+        r.odometryPath.push_back({0, 0, 0});
+    }
+    // No truth at the last step: it is not evaluated.
+    const std::vector<std::optional<TPose2D>> truth = {
+        TPose2D{0, 0, 0}, TPose2D{1, 0, 0}, TPose2D{2, 0, 0}, std::nullopt};
+    evaluate(r, truth, GroundTruthAlignment::None, true);
+    CHECK(r.evaluated_steps == 3);
+    CHECK(r.position_rmse_m == Approx(std::sqrt((9.0 + 16.0 + 0.0) / 3)));
+    CHECK(r.mean_position_error_m == Approx(7.0 / 3));
+    CHECK(r.max_position_error_m == Approx(4.0));
+    CHECK(r.final_position_error_m == Approx(0.0));  // the last step with truth
+    CHECK(r.yaw_rmse_deg == Approx(mrpt::RAD2DEG(std::sqrt(0.01 / 3))));
+    CHECK(r.odometry_position_rmse_m == Approx(std::sqrt((0.0 + 1.0 + 4.0) / 3)));
+    // NEES with P = diag(4, 1, 1): 9/4, 16/4 + 0.01, 0.
+    CHECK(r.mean_nees == Approx((2.25 + 4.01 + 0.0) / 3));
+    CHECK_FALSE(r.steps[3].position_error_m);
+    // Without yaw: position NEES (2x2 block) and no yaw metrics.
+    evaluate(r, truth, GroundTruthAlignment::None, false);
+    CHECK(std::isnan(r.yaw_rmse_deg));
+    CHECK(r.mean_nees == Approx((2.25 + 4.0 + 0.0) / 3));
+}
