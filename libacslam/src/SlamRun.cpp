@@ -281,9 +281,7 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
         b = runMrptRbpfSlam(rawlog, o);
         particles = o.particles;
         if (!b.used_laser)
-            r.note =
-                "odometry only: MRPT's RBPF ignores bearing-range observations and the "
-                "rawlog has no laser scans";
+            r.note = "odometry only: no laser scans";  // MRPT's RBPF ignores bearing-range data
     }
     for (size_t k = 0; k < b.path.size(); k++)
     {
