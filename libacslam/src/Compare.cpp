@@ -400,6 +400,9 @@ CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
         o.first_seed = static_cast<uint32_t>(x), o.last_seed = static_cast<uint32_t>(y);
     }
     o.reference = ini.read_string(kSection, "reference", o.reference);
+    requireKey(std::any_of(o.methods.begin(), o.methods.end(),
+                           [&](const MethodSpec& m) { return m.label == o.reference; }),
+               kSection, "reference", o.reference, "must be one of the methods, as written there");
     o.figure_seed = detail::readUnsigned(ini, kSection, "figure_seed", o.first_seed);
     return o;
 }
@@ -455,6 +458,10 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                  << std::flush;
     };
 
+    // Fig. 2's seed, within the seeds run (--seeds may have moved them).
+    const uint32_t figureSeed = o.figure_seed >= o.first_seed && o.figure_seed <= o.last_seed
+                                    ? o.figure_seed
+                                    : o.first_seed;
     std::vector<SlamConfig> base(o.datasets.size());
     std::vector<std::optional<RunInputs>> replay(o.datasets.size());
     for (size_t d = 0; d < o.datasets.size(); d++)
@@ -521,7 +528,7 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                                  s.position_error_m ? num(*s.position_error_m) : "nan",
                                  std::to_string(s.particles), num(s.ess), num(s.cpu_s)});
             }
-            if (job.seed == o.figure_seed)
+            if (job.seed == figureSeed)
                 saveMapFigure(
                     mapFigureOf(r, *in,
                                 m.label + ", " + ds.name + ", seed " + std::to_string(job.seed)),
