@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -115,11 +116,13 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
     if (r.groundTruth.empty())
         n += std::snprintf(buf + n, sizeof(buf) - n, "no ground truth, ");
     else
+    {
         n += std::snprintf(buf + n, sizeof(buf) - n,
-                           "position RMSE %.4f m (odometry alone %.4f m), final error %.4f m, "
-                           "yaw RMSE %.3f deg, ",
-                           r.position_rmse_m, r.odometry_position_rmse_m, r.final_position_error_m,
-                           r.yaw_rmse_deg);
+                           "position RMSE %.4f m (odometry alone %.4f m), final error %.4f m, ",
+                           r.position_rmse_m, r.odometry_position_rmse_m, r.final_position_error_m);
+        if (std::isfinite(r.yaw_rmse_deg))
+            n += std::snprintf(buf + n, sizeof(buf) - n, "yaw RMSE %.3f deg, ", r.yaw_rmse_deg);
+    }
     if (!r.groundTruth.empty() && (r.evaluated_steps < r.steps.size() ||
                                    cfg.run.ground_truth_alignment != GroundTruthAlignment::None))
         n +=
