@@ -182,6 +182,7 @@ const std::vector<std::string> kRunColumns = {"dataset",
 std::vector<std::string> runRow(const std::string& dataset, const std::string& method,
                                 uint32_t seed, const SlamResult& r)
 {
+    const bool noLandmarkTruth = r.trueLandmarks.empty();
     return {dataset,
             method,
             std::to_string(seed),
@@ -194,9 +195,9 @@ std::vector<std::string> runRow(const std::string& dataset, const std::string& m
             num(r.odometry_position_rmse_m),
             num(r.landmark_rmse_m),
             std::to_string(r.landmarks.size()),
-            std::to_string(r.landmarks_matched),
-            std::to_string(r.landmarks_missed),
-            std::to_string(r.landmarks_spurious),
+            noLandmarkTruth ? "nan" : std::to_string(r.landmarks_matched),
+            noLandmarkTruth ? "nan" : std::to_string(r.landmarks_missed),
+            noLandmarkTruth ? "nan" : std::to_string(r.landmarks_spurious),
             num(r.mean_nees),
             num(r.mean_particles),
             std::to_string(r.min_particles),
@@ -631,6 +632,12 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
                 methods.push_back(row[1]);
             for (size_t i = 3; i + 1 < kRunColumns.size(); i++)
                 stats[row[0]][row[1]][kRunColumns[i]].add(toDouble(row[i]));
+            // Landmark counts mean nothing without true landmarks (none matched or missed).
+            auto& st = stats[row[0]][row[1]];
+            if (toDouble(row[12]) + toDouble(row[13]) == 0)
+                for (const char* k :
+                     {"landmarks_matched", "landmarks_missed", "landmarks_spurious"})
+                    st[k].v.pop_back();
             if (!row.back().empty()) notes[row[0] + "|" + row[1]] = row.back();
             allRuns.push_back(row);
         }
