@@ -8,6 +8,13 @@ endif()
 
 option(ACSLAM_BUILD_APPS "Build apps/acslam-cli" ON)
 option(ACSLAM_BUILD_TESTS "Build the Catch2 unit tests" ON)
+option(ACSLAM_BUILD_BENCH "Build the benchmark" ON)
+option(ACSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ACSLAM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(mrpt-slam 2.5 REQUIRED)   # pulls bayes, obs, maps, poses, random, config
 find_package(mrpt-tclap 2.5 REQUIRED)
@@ -17,6 +24,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp o
 add_subdirectory(libacslam)
 if(ACSLAM_BUILD_APPS)
   add_subdirectory(apps/acslam-cli)
+endif()
+if(ACSLAM_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
 if(ACSLAM_BUILD_TESTS)
   enable_testing()

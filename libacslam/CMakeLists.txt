@@ -1,6 +1,7 @@
 add_library(acslam
   src/range_bearing.cpp
   src/LandmarkEKF.cpp
+  src/SharedLandmarkMap.cpp
   src/MotionModel.cpp
   src/Resampling.cpp
   src/FastSlamPdf.cpp

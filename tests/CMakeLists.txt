@@ -12,6 +12,7 @@ add_executable(acslam_tests
   test_ground_truth.cpp
   test_metrics.cpp
   test_compare.cpp
+  test_equivalence.cpp
   test_slam.cpp
   test_importers.cpp
 )

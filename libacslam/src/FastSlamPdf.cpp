@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +37,7 @@ void FastSlamPdf::reset(size_t numParticles)
 {
     m_particles.assign(numParticles, CParticleData{});
     m_idToIndex.clear();
+    m_cellSize = 0;
     m_steps = 0;
 }
 
@@ -146,6 +148,56 @@ double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
            0.5 * std::log(m.R.determinant());
 }
 
+/* Why the radii are safe. Let p_s be the sensor position, z = (z_r, z_b) the measurement and
+ * c = p_s + z_r (cos(theta_s + z_b), sin(theta_s + z_b)) the point it measures. A landmark at
+ * range r and bearing b passes the gate only if nu^T S^-1 nu <= g^2 with nu = (z_r - r,
+ * wrap(z_b - b)) (for LogLikelihood, log N >= T gives nu^T S^-1 nu <= -2 T - 2 log(2 pi) -
+ * log det S, and det S >= det R), hence |nu_i| <= g sqrt(S_ii) (Cauchy-Schwarz), with
+ * S = H_m P H_m^T + R + H_x Sigma H_x^T. Bounds: |P| <= L (the tier's bound), and from the
+ * rows of predictMeasurement()'s Jacobians (|H_m range row| = 1, |H_m bearing row| = 1/r;
+ * H_x rows = (a, h) with |a| = 1 and |h| <= s for the range, |a| = 1/r and |h| <= 1 + s/r for
+ * the bearing, s = |sensor offset|), h_x Sigma h_x^T <= Lxy |a|^2 + 2 C |a| |h| + Spp h^2,
+ * where Lxy bounds the xy block (Gershgorin), C the xy-phi cross terms and Spp = |Sigma_pp|:
+ *   |z_r - r| <= dr = g sqrt(L + R_rr + Lxy + 2 C s + Spp s^2), so r <= rMax = z_r + dr;
+ *   r |wrap(z_b - b)| <= g sqrt(L + r^2 R_bb + Lxy + 2 C (r + s) + Spp (r + s)^2), largest
+ *   at r = rMax: lateral.
+ * The landmark lies within |z_r - r| + 2 r |sin(delta/2)| <= dr + lateral of c. The visibility
+ * check of CESLAM/ACSLAM only rejects more. A relative margin covers rounding. */
+bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov,
+                            const Measurement& m,
+                            std::array<double, SharedLandmarkMap::kTiers>& radius) const
+{
+    const double T = options.association_threshold;
+    double g2 = options.association_threshold_type == ThresholdType::Mahalanobis
+                    ? T * T
+                    : -2 * T - 2 * std::log(2 * M_PI) - std::log(m.R.determinant());
+    if (std::isnan(g2)) return false;
+    const double g = std::sqrt(std::max(g2, 0.0));
+    double Lxy = 0, C = 0, Spp = 0;
+    if (poseCov)
+    {
+        const Matrix3& P = *poseCov;
+        Lxy = std::max(std::abs(P(0, 0)), std::abs(P(1, 1))) +
+              std::max(std::abs(P(0, 1)), std::abs(P(1, 0)));
+        C = std::max(std::hypot(P(0, 2), P(1, 2)), std::hypot(P(2, 0), P(2, 1)));
+        Spp = std::abs(P(2, 2));
+    }
+    const double s = std::hypot(m.sensor.x, m.sensor.y), zr = m.z[0];
+    if (!(zr >= 0)) return false;
+    for (int t = 0; t < SharedLandmarkMap::kTiers; t++)
+    {
+        const double L = map.tierBound(t);
+        if (L < 0) continue;  // empty tier
+        const double dr = g * std::sqrt(L + m.R(0, 0) + Lxy + 2 * C * s + Spp * s * s);
+        const double rMax = zr + dr, rs = rMax + s;
+        const double lateral =
+            g * std::sqrt(L + rMax * rMax * m.R(1, 1) + Lxy + 2 * C * rs + Spp * rs * rs);
+        radius[t] = (dr + lateral) * (1 + 1e-3);
+        if (!std::isfinite(radius[t])) return false;
+    }
+    return true;
+}
+
 FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const TPose2D& x,
                                                 const Matrix3* poseCov, const Measurement& m,
                                                 bool checkVisibility) const
@@ -176,19 +228,44 @@ FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const
         if (it != m_idToIndex.end() && it->second < p.landmarks.size()) evaluate(it->second, false);
         return best;
     }
-    for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
+    std::array<double, SharedLandmarkMap::kTiers> radius{};
+    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
+    {
+        for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
+        return best;
+    }
+    const TPose2D sw = compose(x, m.sensor);
+    const double a = sw.phi + m.z[1];
+    const double cx = sw.x + m.z[0] * std::cos(a), cy = sw.y + m.z[0] * std::sin(a);
+    const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
+    for (double& r : radius) r += pad;
+    p.landmarks.candidatesNear(cx, cy, radius, m_candidates);
+    for (const uint32_t i : m_candidates) evaluate(i, true);  // ascending: ties as before
     return best;
+}
+
+void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
+                                   const Measurement& m)
+{
+    p.landmarks.modify(index, [&](Landmark& lm)
+                       { updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R); });
 }
 
 void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m)
 {
+    if (m_cellSize <= 0)
+    {  // 1/8 of the sensor's range: a few cells per query, a few landmarks per cell (the
+       // fastest of 1/4, 1/8, 1/16, 1/32 on Victoria Park)
+        m_cellSize = (m.maxRange > 0 ? m.maxRange : 4 * m.z[0]) / 8;
+        if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
+    }
+    p.landmarks.setCellSize(m_cellSize);
     if (options.use_landmark_ids)
     {
         const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
         if (it->second < p.landmarks.size())
         {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
-            Landmark& lm = p.landmarks[it->second];
-            updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R);
+            updateLandmarkAt(p, it->second, x, m);
             return;
         }
         if (it->second != p.landmarks.size())
@@ -234,7 +311,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     continue;
                 }
                 logW += a.logLik;
-                updateLandmark(p.landmarks[a.index], a.pred, m.z, m.R);
+                p.landmarks.modify(a.index,
+                                   [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
             }
             break;
         }
@@ -243,8 +321,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             // Proposal: the odometry prediction corrected by every associated measurement in
             // turn; weight: each measurement's likelihood under the proposal so far.
             pose.mean = compose(p.pose, motion.mean());
-            std::vector<std::pair<int, const Measurement*>> updates;
-            updates.reserve(measurements.size());
+            auto& updates = m_updates;  // reused: no allocation once grown
+            updates.clear();
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(p, pose.mean, &pose.cov, m, false);
@@ -265,8 +343,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     addLandmark(p, p.pose, *m);
                     continue;
                 }
-                Landmark& lm = p.landmarks[index];
-                updateLandmark(lm, predictMeasurement(p.pose, m->sensor, lm.mean), m->z, m->R);
+                updateLandmarkAt(p, index, p.pose, *m);
             }
             break;
         }
@@ -287,14 +364,32 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 }
                 logW += a.logLik;  // eq. 3, at the pose before this correction
                 correctPose(pose, a.pred, a.Q, m.z);
-                Landmark& lm = p.landmarks[a.index];
-                updateLandmark(lm, predictMeasurement(pose.mean, m.sensor, lm.mean), m.z, m.R);
+                updateLandmarkAt(p, a.index, pose.mean, m);
             }
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
                                                                    : sampleGaussian(pose, m_rng);
             break;
         }
     }
+}
+
+void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)
+{
+    std::vector<size_t> sorted(indx);
+    std::sort(sorted.begin(), sorted.end());
+    if (!sorted.empty() && sorted.back() >= m_particles.size())
+        throw std::out_of_range("performSubstitution: particle index out of range");
+    CParticleList parts(sorted.size());
+    for (size_t i = 0; i < sorted.size(); i++)
+    {
+        CParticleData& src = m_particles[sorted[i]];
+        parts[i].log_w = src.log_w;
+        if (i + 1 == sorted.size() || sorted[i + 1] != sorted[i])
+            parts[i].d = std::move(src.d);  // its last use
+        else
+            parts[i].d = src.d;
+    }
+    m_particles = std::move(parts);
 }
 
 void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts)

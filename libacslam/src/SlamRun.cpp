@@ -352,7 +352,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         r.steps.push_back(rec);
     }
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
-    r.landmarks = pdf.bestParticle().landmarks;
+    r.landmarks = pdf.bestParticle().landmarks.toVector();
     for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
     return r;

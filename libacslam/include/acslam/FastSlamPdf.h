@@ -8,12 +8,14 @@
 
 #include <acslam/LandmarkEKF.h>
 #include <acslam/MotionModel.h>
+#include <acslam/SharedLandmarkMap.h>
 #include <mrpt/bayes/CParticleFilterCapable.h>
 #include <mrpt/bayes/CParticleFilterData.h>
 #include <mrpt/obs/obs_frwds.h>
 #include <mrpt/random/RandomGenerators.h>
 #include <mrpt/typemeta/TEnumType.h>
 
+#include <array>
 #include <unordered_map>
 #include <vector>
 
@@ -42,11 +44,12 @@ enum class CorrectedPose
     Sample  //!< the particle draws its pose from the corrected Gaussian
 };
 
-/** One particle's state: robot pose and its own landmark map. */
+/** One particle's state: robot pose and its own landmark map (copy-on-write: copying a
+ * particle shares the map's chunks until one of the copies writes to them). */
 struct FastSlamParticle
 {
     TPose2D pose{0, 0, 0};
-    LandmarkMap landmarks;
+    SharedLandmarkMap landmarks;
 };
 
 /** Particle PDF over (robot pose, landmark map) for range-bearing FastSLAM.
@@ -60,6 +63,12 @@ struct FastSlamParticle
  * step by tournament selection to the count its ESS rule chose; the others resample with
  * TParticleFilterOptions::resamplingMethod when ESS < BETA * M. After any resampling every
  * particle has log_w = 0.
+ *
+ * Cost: data association evaluates only the landmarks of a particle's spatial grid near the
+ * measured point, within a radius that provably contains every landmark the gate could
+ * accept (see gateRadii()), in increasing index order, so results equal those of a loop over
+ * the whole map; resampling copies maps by sharing their chunks. A step costs about
+ * O(M (k + N / SharedLandmarkMap::kChunkSize)) for M particles, k measurements and N landmarks.
  */
 class FastSlamPdf
     : public mrpt::bayes::CParticleFilterData<FastSlamParticle,
@@ -124,6 +133,11 @@ public:
     /** Seeds the PDF's own random stream (motion sampling and resampling). */
     void setSeed(uint32_t seed) { m_rng = mrpt::random::CRandomGenerator(seed); }
 
+    /** Replaces the particles by those at `indx` (any count), in increasing index order as
+     * MRPT's implementation does, but moves each particle's data into its last copy instead
+     * of copying it (the other copies share its map's chunks). */
+    void performSubstitution(const std::vector<size_t>& indx) override;
+
     /** Resamples now, as the next step would (see the class description). */
     void resample(const mrpt::bayes::CParticleFilter::TParticleFilterOptions& pfOpts);
 
@@ -166,16 +180,28 @@ private:
     Association associate(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
                           const Measurement& m, bool checkVisibility) const;
     bool accepted(double logLik, double mahalanobis2) const;
+    /** Per covariance tier of `map`, a radius about the measured point outside which no
+     * landmark can pass the association gate; false: no finite bound (check all). */
+    bool gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov, const Measurement& m,
+                   std::array<double, SharedLandmarkMap::kTiers>& radius) const;
     double newLandmarkLogWeight(const Measurement& m) const;
     void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                         const std::vector<Measurement>& measurements);
     void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m);
+    /** EKF update of landmark `index` of `p` with m, predicted from pose x. */
+    void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
+                          const Measurement& m);
 
     mrpt::random::CRandomGenerator m_rng{1};
     size_t m_steps = 0;
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;
+    /** Side of every particle's grid cells [m], fixed by the first landmark; 0: not yet. */
+    double m_cellSize = 0;
+    /** Scratch buffers, reused so that the per-measurement loop does not allocate. */
+    mutable std::vector<uint32_t> m_candidates;
+    std::vector<std::pair<int, const Measurement*>> m_updates;
 };
 
 }  // namespace acslam
