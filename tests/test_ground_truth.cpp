@@ -136,8 +136,8 @@ TEST_CASE("evaluate on hand-made trajectories: known RMSE, mean, final and yaw e
         r.odometryPath.push_back({0, 0, 0});
     }
     // No truth at the last step: it is not evaluated.
-    const std::vector<std::optional<TPose2D>> truth = {
-        TPose2D{0, 0, 0}, TPose2D{1, 0, 0}, TPose2D{2, 0, 0}, std::nullopt};
+    const std::vector<std::optional<TPose2D>> truth = {TPose2D{0, 0, 0}, TPose2D{1, 0, 0},
+                                                       TPose2D{2, 0, 0}, std::nullopt};
     evaluate(r, truth, GroundTruthAlignment::None, true);
     CHECK(r.evaluated_steps == 3);
     CHECK(r.position_rmse_m == Approx(std::sqrt((9.0 + 16.0 + 0.0) / 3)));
