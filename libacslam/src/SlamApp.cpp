@@ -84,6 +84,7 @@ IniFile loadIni(const std::string& path)
 bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first)
 {
     ThrowingOutput output;
+    delete cmd.getOutput();  // TCLAP's own default output: setOutput() would leak it
     cmd.setOutput(&output);
     std::vector<const char*> args{argv[0]};
     for (int i = first; i < argc; i++) args.push_back(argv[i]);
