@@ -5,6 +5,9 @@
  */
 #include <acslam/LandmarkEKF.h>
 
+#include <mrpt/random/RandomGenerators.h>
+
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "test_common.h"
@@ -98,4 +101,38 @@ TEST_CASE("pose correction with a singular prior leaves the pose alone", "[ekf]"
     CHECK(pose.mean.x == 0);
     CHECK(pose.mean.phi == 0);
     CHECK(pose.cov.isZero());
+}
+
+TEST_CASE("100000 updates of one landmark keep its covariance symmetric positive definite",
+          "[ekf]")
+{
+    mrpt::random::CRandomGenerator rng(11);
+    const Vector2 truth(4.0, 1.5);
+    const TPose2D sensor{0.1, 0.0, 0.0};
+    Matrix2 R;
+    R << 0.01 * 0.01, 0, 0, mrpt::square(mrpt::DEG2RAD(0.1));  // a precise sensor: the hard case
+    Landmark lm =
+        initLandmark({0, 0, 0}, sensor, predictMeasurement({0, 0, 0}, sensor, truth).z, R, -1);
+    double minEig = 1e300;
+    for (int i = 0; i < 100000; i++)
+    {
+        // Poses all around the landmark, 1..8 m away.
+        const double a = rng.drawUniform(-M_PI, M_PI), d = rng.drawUniform(1.0, 8.0);
+        const TPose2D x{truth.x() + d * std::cos(a), truth.y() + d * std::sin(a),
+                        wrapAngle(a + M_PI + rng.drawUniform(-0.5, 0.5))};
+        const auto pred = predictMeasurement(x, sensor, lm.mean);
+        Vector2 z = predictMeasurement(x, sensor, truth).z;
+        z[0] += 0.01 * rng.drawGaussian1D_normalized();
+        z[1] += mrpt::DEG2RAD(0.1) * rng.drawGaussian1D_normalized();
+        updateLandmark(lm, pred, z, R);
+        REQUIRE(lm.cov(0, 1) == lm.cov(1, 0));  // exactly symmetric
+        const Eigen::SelfAdjointEigenSolver<Matrix2> es(lm.cov);
+        minEig = std::min(minEig, es.eigenvalues().minCoeff());
+        REQUIRE(es.eigenvalues().minCoeff() > 0);
+    }
+    CHECK(minEig > 0);
+    // Consistent: the estimate sits within a few sigma of the truth, at sub-millimetre spread.
+    const Vector2 e = lm.mean - truth;
+    CHECK(e.dot(lm.cov.inverse() * e) < 20.0);
+    CHECK(std::sqrt(lm.cov.trace()) < 1e-3);
 }
