@@ -93,12 +93,6 @@ MethodSpec parseMethod(const std::string& token)
     return m;
 }
 
-std::string resolvePath(const std::string& p, const std::string& baseDir)
-{
-    if (p.empty() || p.front() == '/') return p;
-    return baseDir + "/" + p;
-}
-
 /** A CSV file read into rows of named fields. */
 struct Table
 {
@@ -372,7 +366,7 @@ CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
                        "unknown key (ini, simulate)");
         DatasetSpec d;
         d.name = name;
-        d.ini = resolvePath(ini.read_string(name, "ini", ""), baseDir);
+        d.ini = detail::resolvePath(ini.read_string(name, "ini", ""), baseDir);
         requireKey(!d.ini.empty(), name, "ini", d.ini, "the dataset's run INI is required");
         requireKey(mrpt::system::fileExists(d.ini), name, "ini", d.ini, "no such file");
         d.simulate = detail::readBool(ini, name, "simulate", false);

@@ -344,12 +344,6 @@ void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
 // ---------------------------------------------------------------------------------------------
 namespace
 {
-std::string resolvePath(const std::string& p, const std::string& baseDir)
-{
-    if (p.empty() || p.front() == '/') return p;
-    return baseDir + "/" + p;
-}
-
 std::vector<Vector2> csvPoints(const std::string& path)
 {
     std::vector<Vector2> out;
@@ -367,7 +361,7 @@ Simulator::Simulator(const SimulatorOptions& o) : m_opts(o)
 {
     m_landmarks = o.landmarks;
     if (!o.landmarks_csv.empty())
-        for (const auto& p : csvPoints(resolvePath(o.landmarks_csv, o.base_dir)))
+        for (const auto& p : csvPoints(detail::resolvePath(o.landmarks_csv, o.base_dir)))
             m_landmarks.push_back(p);
     mrpt::random::CRandomGenerator rng(o.world_seed);
     for (const auto& b : o.landmark_boxes)
@@ -406,7 +400,8 @@ std::vector<TPose2D> Simulator::truePath() const
     }
     std::vector<Vector2> wps = o.waypoints;
     if (!o.waypoints_csv.empty())
-        for (const auto& p : csvPoints(resolvePath(o.waypoints_csv, o.base_dir))) wps.push_back(p);
+        for (const auto& p : csvPoints(detail::resolvePath(o.waypoints_csv, o.base_dir)))
+            wps.push_back(p);
     // Bicycle model driven towards the current waypoint, steering rate- and angle-limited.
     TPose2D x{0, 0, 0};
     double steer = 0;
@@ -587,7 +582,7 @@ Dataset simulateToFiles(const mrpt::config::CConfigFileBase& ini, const std::str
     const auto relative = [&](const std::string& p)
     {
         if (p.empty()) return p;
-        return fs::relative(fs::absolute(resolvePath(p, iniDir)), outDir).string();
+        return fs::relative(fs::absolute(detail::resolvePath(p, iniDir)), outDir).string();
     };
     SimulatorOptions used = opts;
     used.landmarks_csv = relative(opts.landmarks_csv);

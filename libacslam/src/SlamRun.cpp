@@ -38,12 +38,6 @@ constexpr const char* kEkfSection = "MRPT_EKF";
 constexpr const char* kRbpfSection = "MRPT_RBPF";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string resolve(const std::string& path, const std::string& baseDir)
-{
-    if (path.empty() || path.front() == '/') return path;
-    return baseDir + "/" + path;
-}
-
 void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
                    const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
@@ -143,9 +137,9 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
         detail::rejectUnknownKeys(ini, reparsed, s, "see acslam-cli run --dump-defaults");
 
     cfg.run.loadFromConfigFile(ini, kRunSection);
-    cfg.run.rawlog = resolve(cfg.run.rawlog, baseDir);
-    cfg.run.ground_truth = resolve(cfg.run.ground_truth, baseDir);
-    cfg.run.ground_truth_landmarks = resolve(cfg.run.ground_truth_landmarks, baseDir);
+    cfg.run.rawlog = detail::resolvePath(cfg.run.rawlog, baseDir);
+    cfg.run.ground_truth = detail::resolvePath(cfg.run.ground_truth, baseDir);
+    cfg.run.ground_truth_landmarks = detail::resolvePath(cfg.run.ground_truth_landmarks, baseDir);
     loadPfOptions(cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
     {

@@ -21,6 +21,13 @@
 
 namespace acslam::detail
 {
+/** A path from an INI file: relative ones are taken from `baseDir` (the INI's folder). */
+inline std::string resolvePath(const std::string& path, const std::string& baseDir)
+{
+    if (path.empty() || path.front() == '/') return path;
+    return baseDir + "/" + path;
+}
+
 /** Throws std::invalid_argument "[section] key = value: why" unless `ok`. */
 template <typename T>
 void requireKey(bool ok, const std::string& section, const std::string& key, const T& value,
