@@ -34,7 +34,10 @@ struct ThrowingOutput : public TCLAP::StdOutput
 {
     void failure(TCLAP::CmdLineInterface&, TCLAP::ArgException& e) override
     {
-        throw std::invalid_argument(e.argId() + ": " + e.error());
+        const std::string id = e.argId();
+        const bool named = id.find_first_not_of(' ') != std::string::npos;
+        throw std::invalid_argument((named ? id + ": " : std::string()) + e.error() +
+                                    " (try --help)");
     }
 };
 
