@@ -358,7 +358,7 @@ TEST_CASE("figures: an unwritable path throws naming the file", "[figures]")
     {
         std::ofstream(dir + "/file") << "not a folder";
     }
-    for (const std::string& png : {std::string("/nonexistent/dir/x.png"), dir + "/file/x.png"})
+    for (const std::string& png : {dir + "/missing/dir/x.png", dir + "/file/x.png"})
     {
         INFO(png);
         CHECK_THROWS_WITH(drawMapFigure(sampleMap(), png), Catch::Matchers::Contains(png));
