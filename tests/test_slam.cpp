@@ -233,3 +233,47 @@ TEST_CASE("acslam-cli run --algorithm MRPT_EKF: MRPT's EKF-SLAM through the same
     CHECK(value("landmarks_estimated") >= 100);
     CHECK(contains(slurp(dir + "/config.ini"), "[MRPT_EKF]"));
 }
+
+TEST_CASE("num_threads 1, 2 and 3 give bit-identical runs, with and without IDs", "[slam][threads]")
+{
+    requireDemoDataset();
+    const Rawlog log = readRawlog(kDemoRawlog);
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+        for (const bool ids : {false, true})
+        {
+            INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a) << (ids ? " with IDs" : ""));
+            std::vector<SlamResult> runs;
+            for (const unsigned threads : {1u, 2u, 3u})
+            {
+                SlamConfig c = demoConfig(a, 3);
+                c.slam.use_landmark_ids = ids;
+                c.slam.num_threads = threads;
+                runs.push_back(runSlam(c, log, {}));
+            }
+            for (size_t r = 1; r < runs.size(); r++)
+            {
+                REQUIRE(runs[r].steps.size() == runs[0].steps.size());
+                for (size_t k = 0; k < runs[0].steps.size(); k++)
+                {
+                    REQUIRE(runs[r].steps[k].pose.x == runs[0].steps[k].pose.x);
+                    REQUIRE(runs[r].steps[k].pose.y == runs[0].steps[k].pose.y);
+                    REQUIRE(runs[r].steps[k].pose.phi == runs[0].steps[k].pose.phi);
+                    REQUIRE(runs[r].steps[k].particles == runs[0].steps[k].particles);
+                }
+                REQUIRE(runs[r].landmarks.size() == runs[0].landmarks.size());
+                for (size_t i = 0; i < runs[0].landmarks.size(); i++)
+                    REQUIRE(runs[r].landmarks[i].mean == runs[0].landmarks[i].mean);
+            }
+            // Still a working filter: well below dead reckoning's 0.68 m.
+            const auto gt = relativeToFirst(loadRobotPath(kDemoGroundTruth));
+            CHECK(rmse(
+                      [&]
+                      {
+                          std::vector<TPose2D> p;
+                          for (const auto& s : runs[0].steps) p.push_back(s.pose);
+                          return p;
+                      }(),
+                      gt) < 0.2);
+        }
+}

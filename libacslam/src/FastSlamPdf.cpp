@@ -3,11 +3,15 @@
  * @brief The step shared by FastSLAM 1.0, FastSLAM 2.0, CESLAM and ACSLAM.
  */
 #include <acslam/FastSlamPdf.h>
+
 #include <acslam/Resampling.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/obs/CSensoryFrame.h>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -36,6 +40,7 @@ FastSlamPdf::FastSlamPdf(size_t numParticles)
 void FastSlamPdf::reset(size_t numParticles)
 {
     m_particles.assign(numParticles, CParticleData{});
+    m_slotRng.clear();
     m_idToIndex.clear();
     m_cellSize = 0;
     m_steps = 0;
@@ -198,9 +203,9 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
     return true;
 }
 
-FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const TPose2D& x,
-                                                const Matrix3* poseCov, const Measurement& m,
-                                                bool checkVisibility) const
+FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
+                                                const TPose2D& x, const Matrix3* poseCov,
+                                                const Measurement& m, bool checkVisibility) const
 {
     Association best;
     const auto evaluate = [&](size_t i, bool gate)
@@ -224,8 +229,13 @@ FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const
     };
     if (options.use_landmark_ids)
     {
-        const auto it = m_idToIndex.find(m.id);
-        if (it != m_idToIndex.end() && it->second < p.landmarks.size()) evaluate(it->second, false);
+        size_t index = SIZE_MAX;
+        {
+            const std::shared_lock lock(m_idMutex.m);
+            const auto it = m_idToIndex.find(m.id);
+            if (it != m_idToIndex.end()) index = it->second;
+        }
+        if (index < p.landmarks.size()) evaluate(index, false);
         return best;
     }
     std::array<double, SharedLandmarkMap::kTiers> radius{};
@@ -239,8 +249,8 @@ FastSlamPdf::Association FastSlamPdf::associate(const FastSlamParticle& p, const
     const double cx = sw.x + m.z[0] * std::cos(a), cy = sw.y + m.z[0] * std::sin(a);
     const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
     for (double& r : radius) r += pad;
-    p.landmarks.candidatesNear(cx, cy, radius, m_candidates);
-    for (const uint32_t i : m_candidates) evaluate(i, true);  // ascending: ties as before
+    p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
+    for (const uint32_t i : scratch.candidates) evaluate(i, true);  // ascending: ties as before
     return best;
 }
 
@@ -253,15 +263,10 @@ void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPos
 
 void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m)
 {
-    if (m_cellSize <= 0)
-    {  // 1/8 of the sensor's range: a few cells per query, a few landmarks per cell (the
-       // fastest of 1/4, 1/8, 1/16, 1/32 on Victoria Park)
-        m_cellSize = (m.maxRange > 0 ? m.maxRange : 4 * m.z[0]) / 8;
-        if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
-    }
     p.landmarks.setCellSize(m_cellSize);
     if (options.use_landmark_ids)
     {
+        std::unique_lock lock(m_idMutex.m);
         const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
         if (it->second < p.landmarks.size())
         {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
@@ -290,7 +295,8 @@ TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rn
 }  // namespace
 
 void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
-                                 const std::vector<Measurement>& measurements)
+                                 const std::vector<Measurement>& measurements,
+                                 mrpt::random::CRandomGenerator& rng, Scratch& scratch)
 {
     const Matrix3 J = composeJacobianIncrement(p.pose);
     PoseGaussian pose;
@@ -300,10 +306,10 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     {
         case Algorithm::FastSLAM1:
         {
-            p.pose = compose(p.pose, motion.sample(m_rng));
+            p.pose = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(p, p.pose, nullptr, m, false);
+                const Association a = associate(scratch, p, p.pose, nullptr, m, false);
                 if (a.index < 0)
                 {
                     addLandmark(p, p.pose, m);
@@ -321,11 +327,11 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             // Proposal: the odometry prediction corrected by every associated measurement in
             // turn; weight: each measurement's likelihood under the proposal so far.
             pose.mean = compose(p.pose, motion.mean());
-            auto& updates = m_updates;  // reused: no allocation once grown
+            auto& updates = scratch.updates;  // reused: no allocation once grown
             updates.clear();
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(p, pose.mean, &pose.cov, m, false);
+                const Association a = associate(scratch, p, pose.mean, &pose.cov, m, false);
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
@@ -335,7 +341,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 logW += a.logLik;
                 correctPose(pose, a.pred, a.Q, m.z);
             }
-            p.pose = sampleGaussian(pose, m_rng);
+            p.pose = sampleGaussian(pose, rng);
             for (const auto& [index, m] : updates)
             {
                 if (index < 0)
@@ -350,12 +356,12 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::CESLAM:
         case Algorithm::ACSLAM:
         {
-            pose.mean = compose(p.pose, motion.sample(m_rng));
+            pose.mean = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(
-                    p, pose.mean, options.pose_uncertainty_in_association ? &pose.cov : nullptr, m,
-                    true);
+                    scratch, p, pose.mean,
+                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, m, true);
                 if (a.index < 0)
                 {
                     addLandmark(p, pose.mean, m);
@@ -367,7 +373,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 updateLandmarkAt(p, a.index, pose.mean, m);
             }
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
-                                                                   : sampleGaussian(pose, m_rng);
+                                                                   : sampleGaussian(pose, rng);
             break;
         }
     }
@@ -427,7 +433,51 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
     const std::vector<Measurement> measurements =
         sf ? measurementsOf(*sf) : std::vector<Measurement>{};
-    for (auto& p : m_particles) updateParticle(p.d, p.log_w, motion, measurements);
+    if (m_cellSize <= 0 && !measurements.empty())
+    {  // Grid cells: 1/8 of the sensor's range (a few cells per query, a few landmarks per
+       // cell: the fastest of 1/4, 1/8, 1/16, 1/32 on Victoria Park), fixed by the first
+       // measurement, which is every particle's first landmark.
+        const Measurement& m = measurements.front();
+        m_cellSize = (m.maxRange > 0 ? m.maxRange : 4 * m.z[0]) / 8;
+        if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
+    }
+    const size_t n = m_particles.size();
+    if (options.num_threads == 0)
+    {
+        if (m_scratch.empty()) m_scratch.resize(1);
+        for (auto& p : m_particles)
+            updateParticle(p.d, p.log_w, motion, measurements, m_rng, m_scratch[0]);
+    }
+    else
+    {
+        // One random stream per particle slot, whatever thread runs it: the same output for
+        // every thread count.
+        while (m_slotRng.size() < n)
+            m_slotRng.emplace_back(m_seed ^
+                                   (0x9E3779B9u * static_cast<uint32_t>(m_slotRng.size() + 1)));
+        const size_t threads = std::min<size_t>(options.num_threads, n);
+        if (m_scratch.size() < threads) m_scratch.resize(threads);
+        std::vector<std::exception_ptr> errors(threads);
+        const auto work = [&](size_t t)
+        {
+            try
+            {
+                for (size_t i = t * n / threads; i < (t + 1) * n / threads; i++)
+                    updateParticle(m_particles[i].d, m_particles[i].log_w, motion, measurements,
+                                   m_slotRng[i], m_scratch[t]);
+            }
+            catch (...)
+            {
+                errors[t] = std::current_exception();
+            }
+        };
+        std::vector<std::thread> pool;
+        for (size_t t = 1; t < threads; t++) pool.emplace_back(work, t);
+        work(0);
+        for (auto& th : pool) th.join();
+        for (const auto& e : errors)
+            if (e) std::rethrow_exception(e);
+    }
     m_steps++;
 }
 

@@ -24,6 +24,8 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     min_particles = readUnsigned(c, s, "min_particles", min_particles);
     max_particles = readUnsigned(c, s, "max_particles", max_particles);
     tournament_size = readUnsigned(c, s, "tournament_size", tournament_size);
+    num_threads = readUnsigned(c, s, "num_threads", num_threads);
+    requireKey(num_threads <= 256, s, "num_threads", num_threads, "must be at most 256");
     std_range = readDouble(c, s, "std_range", std_range);
     std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
     min_range = readDouble(c, s, "min_range", min_range);
@@ -75,6 +77,9 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "max_particles", max_particles, "ACSLAM: most particles");
     writeKey(c, s, "tournament_size", tournament_size,
              "ACSLAM: particles per tournament (k); the heaviest of k wins");
+    writeKey(c, s, "num_threads", num_threads,
+             "0: one thread, one random stream (earlier versions' results); N >= 1: N threads, "
+             "a stream per particle, same results for every N");
     writeKey(c, s, "std_range", std_range, "range noise, 1-sigma [m]; 0: from each observation");
     writeDegrees(c, s, "std_bearing_deg", std_bearing,
                  "bearing noise, 1-sigma [deg]; 0: from each observation");

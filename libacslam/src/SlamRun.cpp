@@ -319,7 +319,10 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     for (size_t k = 0; k < rawlog.steps.size(); k++)
     {
         const Step& step = rawlog.steps[k];
-        const double t0 = detail::threadCpuSeconds();
+        // With worker threads the step's CPU is that of every thread of the process.
+        const auto cpu =
+            config.slam.num_threads > 1 ? detail::processCpuSeconds : detail::threadCpuSeconds;
+        const double t0 = cpu();
         try
         {
             pf.executeOn(pdf, step.action.get(), step.frame.get());
@@ -332,7 +335,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         StepRecord rec;
         rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
                                                                      : pdf.weightedMeanPose();
-        rec.cpu_s = detail::threadCpuSeconds() - t0;
+        rec.cpu_s = cpu() - t0;
         const double t = mrpt::Clock::toDouble(step.timestamp);
         rec.time = t > 0 ? t : static_cast<double>(k);
         rec.particles = pdf.particlesCount();

@@ -16,6 +16,7 @@
 #include <mrpt/typemeta/TEnumType.h>
 
 #include <array>
+#include <shared_mutex>
 #include <unordered_map>
 #include <vector>
 
@@ -112,6 +113,11 @@ public:
         unsigned max_particles = 20;   //!< upper bound of the particle count
         unsigned tournament_size = 2;  //!< k: particles drawn per tournament
 
+        /** 0: every particle in this thread from one random stream (as in all earlier
+         * versions). N >= 1: N threads across particles, one random stream per particle slot,
+         * so the output is the same for every N >= 1 (but not that of 0). */
+        unsigned num_threads = 0;
+
         // Sensor model overrides (0 or negative: take the value of each observation)
         double std_range = 0;                 //!< range noise, 1-sigma [m]
         double std_bearing = 0;               //!< bearing noise, 1-sigma [rad]; INI key in degrees
@@ -130,8 +136,13 @@ public:
     /** All particles back at the origin with empty maps and equal weights. */
     void reset(size_t numParticles);
 
-    /** Seeds the PDF's own random stream (motion sampling and resampling). */
-    void setSeed(uint32_t seed) { m_rng = mrpt::random::CRandomGenerator(seed); }
+    /** Seeds the PDF's own random streams (motion sampling and resampling). */
+    void setSeed(uint32_t seed)
+    {
+        m_seed = seed;
+        m_rng = mrpt::random::CRandomGenerator(seed);
+        m_slotRng.clear();
+    }
 
     /** Replaces the particles by those at `indx` (any count), in increasing index order as
      * MRPT's implementation does, but moves each particle's data into its last copy instead
@@ -177,8 +188,14 @@ public:
 
 private:
     struct Association;
-    Association associate(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
-                          const Measurement& m, bool checkVisibility) const;
+    /** Buffers of one worker, reused so that the per-measurement loop does not allocate. */
+    struct Scratch
+    {
+        std::vector<uint32_t> candidates;
+        std::vector<std::pair<int, const Measurement*>> updates;
+    };
+    Association associate(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                          const Matrix3* poseCov, const Measurement& m, bool checkVisibility) const;
     bool accepted(double logLik, double mahalanobis2) const;
     /** Per covariance tier of `map`, a radius about the measured point outside which no
      * landmark can pass the association gate; false: no finite bound (check all). */
@@ -186,7 +203,8 @@ private:
                    std::array<double, SharedLandmarkMap::kTiers>& radius) const;
     double newLandmarkLogWeight(const Measurement& m) const;
     void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
-                        const std::vector<Measurement>& measurements);
+                        const std::vector<Measurement>& measurements,
+                        mrpt::random::CRandomGenerator& rng, Scratch& scratch);
     void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m);
     /** EKF update of landmark `index` of `p` with m, predicted from pose x. */
     void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
@@ -199,9 +217,19 @@ private:
     std::unordered_map<int32_t, size_t> m_idToIndex;
     /** Side of every particle's grid cells [m], fixed by the first landmark; 0: not yet. */
     double m_cellSize = 0;
-    /** Scratch buffers, reused so that the per-measurement loop does not allocate. */
-    mutable std::vector<uint32_t> m_candidates;
-    std::vector<std::pair<int, const Measurement*>> m_updates;
+    /** A mutex that copies as a fresh one, so that the PDF stays copyable. */
+    struct Mutex
+    {
+        Mutex() = default;
+        Mutex(const Mutex&) {}
+        Mutex& operator=(const Mutex&) { return *this; }
+        std::shared_mutex m;
+    };
+    mutable Mutex m_idMutex;         //!< guards m_idToIndex, shared by the worker threads
+    std::vector<Scratch> m_scratch;  //!< one per worker
+    uint32_t m_seed = 1;
+    /** num_threads >= 1: one stream per particle slot (seeded from m_seed and the slot). */
+    std::vector<mrpt::random::CRandomGenerator> m_slotRng;
 };
 
 }  // namespace acslam
