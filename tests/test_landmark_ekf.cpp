@@ -103,8 +103,7 @@ TEST_CASE("pose correction with a singular prior leaves the pose alone", "[ekf]"
     CHECK(pose.cov.isZero());
 }
 
-TEST_CASE("100000 updates of one landmark keep its covariance symmetric positive definite",
-          "[ekf]")
+TEST_CASE("100000 updates of one landmark keep its covariance symmetric positive definite", "[ekf]")
 {
     mrpt::random::CRandomGenerator rng(11);
     const Vector2 truth(4.0, 1.5);
