@@ -257,6 +257,13 @@ void clearMetrics(SlamResult& r)
     r.mean_nees = r.landmark_rmse_m = kNaN;
 }
 
+/** A step's time [s]: its timestamp, or its index when the rawlog has none. */
+double stepTime(const Step& step, size_t k)
+{
+    const double t = mrpt::Clock::toDouble(step.timestamp);
+    return t > 0 ? t : static_cast<double>(k);
+}
+
 /** One of MRPT's SLAM methods over every step. */
 SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
 {
@@ -283,8 +290,7 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
         rec.pose = b.path[k];
         rec.cpu_s = b.step_cpu_s[k];
         if (k < b.path_cov.size()) rec.pose_cov = b.path_cov[k];
-        const double t = mrpt::Clock::toDouble(rawlog.steps[k].timestamp);
-        rec.time = t > 0 ? t : static_cast<double>(k);
+        rec.time = stepTime(rawlog.steps[k], k);
         rec.particles = particles;
         rec.ess = static_cast<double>(particles);
         rec.landmarks = b.landmarks.size();
@@ -336,8 +342,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
                                                                      : pdf.weightedMeanPose();
         rec.cpu_s = cpu() - t0;
-        const double t = mrpt::Clock::toDouble(step.timestamp);
-        rec.time = t > 0 ? t : static_cast<double>(k);
+        rec.time = stepTime(step, k);
         rec.particles = pdf.particlesCount();
         rec.ess = effectiveSampleSize(pdf.logWeights());
         rec.landmarks = pdf.bestParticle().landmarks.size();
