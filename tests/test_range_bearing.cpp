@@ -6,6 +6,8 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "test_common.h"
 
@@ -139,4 +141,28 @@ TEST_CASE("Gaussian log-likelihood of a 2-vector", "[range_bearing]")
     const double d2 = nu.dot(S.inverse() * nu);
     CHECK(ll.mahalanobis2 == Approx(d2));
     CHECK(ll.logLik == Approx(-0.5 * d2 - std::log(2 * M_PI) - 0.5 * std::log(7.0)));
+}
+
+TEST_CASE("checkMeasurement rejects each kind of invalid measurement")
+{
+    SensorLimits l;
+    l.maxRange = 10, l.halfFov = M_PI / 2, l.stdRange = 0.1, l.stdBearing = 0.01;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    CHECK(checkMeasurement(5, 0.3, l) == MeasurementFault::None);
+    CHECK(checkMeasurement(nan, 0.3, l) == MeasurementFault::NotFinite);
+    CHECK(checkMeasurement(inf, 0.3, l) == MeasurementFault::NotFinite);
+    CHECK(checkMeasurement(5, -inf, l) == MeasurementFault::NotFinite);
+    CHECK(checkMeasurement(0, 0.3, l) == MeasurementFault::RangeNotPositive);
+    CHECK(checkMeasurement(-2, 0.3, l) == MeasurementFault::RangeNotPositive);
+    CHECK(checkMeasurement(10.49, 0, l) == MeasurementFault::None);  // within 5 sigma
+    CHECK(checkMeasurement(10.51, 0, l) == MeasurementFault::BeyondMaxRange);
+    CHECK(checkMeasurement(1e30, 0, l) == MeasurementFault::BeyondMaxRange);
+    CHECK(checkMeasurement(5, M_PI / 2 + 0.049, l) == MeasurementFault::None);
+    CHECK(checkMeasurement(5, -M_PI / 2 - 0.051, l) == MeasurementFault::OutsideFieldOfView);
+    CHECK(checkMeasurement(5, 2 * M_PI + 0.3, l) == MeasurementFault::None);  // wrapped
+    l.maxRange = 0, l.halfFov = M_PI;                                         // unlimited
+    CHECK(checkMeasurement(1e30, M_PI, l) == MeasurementFault::None);
+    CHECK(toString(MeasurementFault::BeyondMaxRange) ==
+          std::string("range beyond the sensor's maximum"));
 }

@@ -159,22 +159,11 @@ TEST_CASE("bad rawlogs: errors name the file and the entry", "[rawlog][bad-input
         writeRawlog(dir + "/no_br.rawlog", {act, frameOf(odoObs), act, frameOf(odoObs)});
         CHECK(contains(errorOf(dir + "/no_br.rawlog"), "no CObservationBearingRange"));
     }
-    SECTION("NaN range")
+    SECTION("every measurement invalid")
     {
-        const auto bad = bearingRange({{2.0f, 0.1f}, {std::numeric_limits<float>::quiet_NaN(), 0}});
-        writeRawlog(dir + "/nan.rawlog", {act, frameOf(br), act, frameOf(bad)});
-        const std::string e = errorOf(dir + "/nan.rawlog");
-        CHECK(contains(e, "nan.rawlog: entry 3: measurement 1 has range nan"));
-    }
-    SECTION("negative range")
-    {
-        writeRawlog(dir + "/neg.rawlog", {act, frameOf(bearingRange({{-1.0f, 0.1f}}))});
-        CHECK(contains(errorOf(dir + "/neg.rawlog"), "entry 1: measurement 0 has range -1"));
-    }
-    SECTION("zero range")
-    {
-        writeRawlog(dir + "/zero.rawlog", {act, frameOf(bearingRange({{0.0f, 0.1f}}))});
-        CHECK(contains(errorOf(dir + "/zero.rawlog"), "entry 1: measurement 0 has range 0"));
+        writeRawlog(dir + "/allbad.rawlog", {act, frameOf(bearingRange({{-1.0f, 0.1f}}))});
+        CHECK(contains(errorOf(dir + "/allbad.rawlog"),
+                       "allbad.rawlog: every bearing-range measurement is invalid (1 NaN"));
     }
     SECTION("wrong class")
     {
@@ -195,4 +184,32 @@ TEST_CASE("bad rawlogs: errors name the file and the entry", "[rawlog][bad-input
         INFO(errorOf(dir + "/inf.rawlog"));
         CHECK(contains(errorOf(dir + "/inf.rawlog"), "entry 0: odometry increment is not finite"));
     }
+}
+
+TEST_CASE("Invalid measurements are removed from a rawlog and counted")
+{
+    const std::string dir = tempDir("acslam_rawlog_invalid");
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    // Limits: 10 m (noise 0.01 m), 180 deg field of view (noise 0.002 rad).
+    auto obs = bearingRange({{2.0f, 0.1f},
+                             {nan, 0.1f},        // NaN range
+                             {3.0f, inf},        // infinite bearing
+                             {-1.0f, 0.1f},      // negative range
+                             {0.0f, 0.1f},       // zero range
+                             {10.2f, 0.0f},      // 20 sigma beyond the maximum
+                             {10.04f, 0.0f},     // 4 sigma beyond: noise, kept
+                             {4.0f, 1.7f},       // 129 sigma outside the field of view
+                             {4.0f, -1.575f}});  // 2 sigma outside: noise, kept
+    obs->fieldOfView_yaw = static_cast<float>(M_PI);
+    writeRawlog(dir + "/mixed.rawlog", {odometry(1, 0, 0), frameOf(obs)});
+    const Rawlog log = readRawlog(dir + "/mixed.rawlog");
+    CHECK(log.invalid_measurements == 6);
+    CHECK(log.measurements == 3);
+    const auto kept =
+        log.steps.at(0).frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+    REQUIRE(kept->sensedData.size() == 3);
+    CHECK(kept->sensedData[0].range == 2.0f);
+    CHECK(kept->sensedData[1].range == 10.04f);
+    CHECK(kept->sensedData[2].yaw == -1.575f);
 }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "rawlog_fixtures.h"
 #include "test_common.h"
@@ -175,13 +176,14 @@ TEST_CASE("acslam-cli: bad input is a one-line error and exit code 1", "[cli][ba
     CHECK(cli({"run", "--ini", ini}, err) == 1);
     CHECK(contains(err, "--out DIR is required"));
 
-    // A NaN range inside an otherwise good rawlog.
+    // A NaN range inside an otherwise good rawlog: skipped and counted, not an error.
     const auto act = odometry(0.1, 0, 0);
     const auto good = bearingRange({{2.0f, 0.1f}});
     const auto nan = bearingRange({{std::numeric_limits<float>::quiet_NaN(), 0.1f}});
     writeRawlog(dir + "/nan.rawlog", {act, frameOf(good), act, frameOf(nan)});
-    CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/nan.rawlog", "--out", dir}, err) == 1);
-    CHECK(contains(err, "nan.rawlog: entry 3: measurement 0 has range nan"));
+    CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/nan.rawlog", "--out", dir + "/nan"}, err) ==
+          0);
+    CHECK(contains(slurp(dir + "/nan/metrics.json"), "\"invalid_measurements\": 1,"));
 
     // Ground truth with a row count that does not match the steps.
     std::ofstream(dir + "/gt.txt") << "0 0 0 0 0 0\n";
@@ -197,7 +199,8 @@ TEST_CASE("acslam-cli: bad input is a one-line error and exit code 1", "[cli][ba
     silent->sensor_std_range = 0;
     writeRawlog(dir + "/silent.rawlog", {act, frameOf(silent)});
     CHECK(cli({"run", "--ini", ini, "--rawlog", dir + "/silent.rawlog", "--out", dir}, err) == 1);
-    CHECK(contains(err, "silent.rawlog: entry 1: bearing-range observation without range"));
+    CHECK(contains(
+        err, "silent.rawlog: entry 1: bearing-range observation without finite, positive range"));
 }
 
 TEST_CASE("acslam-cli run --dump-defaults is a loadable INI", "[cli]")
@@ -276,4 +279,111 @@ TEST_CASE("num_threads 1, 2 and 3 give bit-identical runs, with and without IDs"
                       }(),
                       gt) < 0.2);
         }
+}
+
+TEST_CASE("the same INI and seed twice give bit-identical trajectory.tum and landmarks.txt",
+          "[cli][determinism]")
+{
+    requireDemoDataset();
+    const std::string dir = tempDir("cli_determinism");
+    for (const char* threads : {"0", "2"})
+    {
+        INFO("num_threads = " << threads);
+        const std::string ini = dir + "/run" + threads + ".ini";
+        std::ofstream(ini) << "[SLAM_App]\nrawlog = " << kDemoRawlog
+                           << "\nrandom_seed = 4\n[FastSLAM]\nalgorithm = ACSLAM\nnum_threads = "
+                           << threads << "\n";
+        std::string err;
+        for (const char* out : {"/a", "/b"})
+            REQUIRE(cli({"run", "--ini", ini, "--out", dir + threads + out}, err) == 0);
+        for (const char* file : {"/trajectory.tum", "/landmarks.txt"})
+        {
+            const std::string a = slurp(dir + threads + "/a" + file);
+            CHECK(a.size() > 1000);
+            CHECK(a == slurp(dir + threads + "/b" + file));
+        }
+    }
+}
+
+namespace
+{
+/** A bearing-range frame with the given (range, bearing, id) measurements. */
+mrpt::obs::CSensoryFrame::Ptr measurementFrame(
+    const std::vector<std::tuple<float, float, int32_t>>& z)
+{
+    auto o = bearingRange({});
+    for (const auto& [r, b, id] : z)
+    {
+        mrpt::obs::CObservationBearingRange::TMeasurement m;
+        m.range = r, m.yaw = b, m.pitch = 0, m.landmarkID = id;
+        o->sensedData.push_back(m);
+    }
+    return frameOf(o);
+}
+}  // namespace
+
+TEST_CASE("the filter skips and counts measurements invalid under its own sensor limits",
+          "[slam][bad-input]")
+{
+    FastSlamPdf pdf(5);
+    pdf.options.algorithm = Algorithm::CESLAM;
+    pdf.options.max_range = 5;  // overrides the observation's 10 m
+    mrpt::bayes::CParticleFilter pf;
+    pf.m_options.adaptiveSampleSize = true;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const auto sf = measurementFrame({{3.0f, 0.2f, -1}, {8.0f, 0.0f, -1}, {nan, 0.0f, -1}});
+    pf.executeOn(pdf, nullptr, sf.get());
+    CHECK(pdf.invalidMeasurements() == 2);
+    CHECK(pdf.bestParticle().landmarks.size() == 1);
+    CHECK(pdf.bestParticle().landmarks[0].mean.x() == Approx(3 * std::cos(0.2)));
+}
+
+TEST_CASE("a non-finite odometry increment is an error naming the rawlog entry",
+          "[slam][bad-input]")
+{
+    Rawlog log;
+    log.path = "made.rawlog";
+    for (size_t k = 0; k < 2; k++)
+    {
+        Step s;
+        s.frame = measurementFrame({{2.0f, 0.1f, -1}});
+        s.entry = 2 * k + 1;
+        log.steps.push_back(s);
+    }
+    log.steps[1].action = odometry(std::numeric_limits<double>::quiet_NaN(), 0, 0);
+    SlamConfig c;
+    try
+    {
+        runSlam(c, log, {});
+        FAIL("no error");
+    }
+    catch (const std::exception& e)
+    {
+        CHECK(contains(e.what(), "made.rawlog: entry 3: odometry increment"));
+    }
+}
+
+TEST_CASE("a step where every particle's likelihood underflows recovers and is counted", "[slam]")
+{
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        FastSlamPdf pdf(10);
+        pdf.options.algorithm = a;
+        pdf.options.use_landmark_ids = true;  // no gate: the far-off measurement is associated
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        const auto move = odometry(0.1, 0, 0);
+        pf.executeOn(pdf, move.get(), measurementFrame({{2.0f, 0.0f, 7}}).get());
+        pf.executeOn(pdf, move.get(), measurementFrame({{2.0f, 0.0f, 7}}).get());
+        CHECK(pdf.underflowSteps() == 0);
+        // Landmark 7 seen 1.2 rad away from where it was: a Mahalanobis distance of ~600
+        // sigma, a likelihood of about exp(-180000) for every particle.
+        pf.executeOn(pdf, move.get(), measurementFrame({{2.0f, 1.2f, 7}}).get());
+        CHECK(pdf.underflowSteps() == 1);
+        for (const double w : pdf.logWeights()) CHECK(std::isfinite(w));
+        const TPose2D p = pdf.weightedMeanPose();
+        CHECK((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi)));
+    }
 }

@@ -44,6 +44,8 @@ void FastSlamPdf::reset(size_t numParticles)
     m_idToIndex.clear();
     m_cellSize = 0;
     m_steps = 0;
+    m_invalidMeasurements = 0;
+    m_underflowSteps = 0;
 }
 
 std::vector<double> FastSlamPdf::logWeights() const
@@ -92,7 +94,7 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
 }
 
 std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
-    const mrpt::obs::CSensoryFrame& sf) const
+    const mrpt::obs::CSensoryFrame& sf, size_t* invalid) const
 {
     std::vector<Measurement> out;
     for (const auto& o : sf)
@@ -105,10 +107,10 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
         const double minRange = options.min_range >= 0 ? options.min_range : obs->minSensorDistance;
         const double maxRange = options.max_range > 0 ? options.max_range : obs->maxSensorDistance;
         const double fov = options.field_of_view > 0 ? options.field_of_view : obs->fieldOfView_yaw;
+        if (!std::isfinite(sensor.x) || !std::isfinite(sensor.y) || !std::isfinite(sensor.phi))
+            throw std::invalid_argument("bearing-range observation with a non-finite sensor pose");
         for (const auto& d : obs->sensedData)
         {
-            Measurement m;
-            m.z = {d.range, wrapAngle(d.yaw)};
             double varRange = mrpt::square(obs->sensor_std_range);
             double varBearing = mrpt::square(obs->sensor_std_yaw);
             double covRB = 0;
@@ -119,11 +121,23 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
             }
             if (options.std_range > 0) varRange = mrpt::square(options.std_range), covRB = 0;
             if (options.std_bearing > 0) varBearing = mrpt::square(options.std_bearing), covRB = 0;
-            if (!(varRange > 0) || !(varBearing > 0))
+            if (!(varRange > 0) || !(varBearing > 0) || !std::isfinite(varRange) ||
+                !std::isfinite(varBearing) || !std::isfinite(covRB))
                 throw std::invalid_argument(
-                    "bearing-range observation without range or bearing noise "
-                    "(sensor_std_range / sensor_std_yaw are 0): set std_range and "
-                    "std_bearing_deg in [FastSLAM]");
+                    "bearing-range observation without finite, positive range or bearing noise "
+                    "(sensor_std_range / sensor_std_yaw): set std_range and std_bearing_deg in "
+                    "[FastSLAM]");
+            SensorLimits limits;
+            limits.maxRange = maxRange;
+            limits.halfFov = fov > 0 ? 0.5 * fov : M_PI;
+            limits.stdRange = std::sqrt(varRange), limits.stdBearing = std::sqrt(varBearing);
+            if (checkMeasurement(d.range, d.yaw, limits) != MeasurementFault::None)
+            {
+                if (invalid) ++*invalid;
+                continue;
+            }
+            Measurement m;
+            m.z = {d.range, wrapAngle(d.yaw)};
             m.R << varRange, covRB, covRB, varBearing;
             m.id = d.landmarkID;
             m.sensor = sensor;
@@ -429,10 +443,15 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
     if (m_steps > 0) resample(pfOpts);
 
-    const auto odometry = action ? action->getBestMovementEstimation() : nullptr;
+    auto odometry = action ? action->getBestMovementEstimation() : nullptr;
+    // MRPT ranks odometry by the determinant of its covariance and returns none when that is
+    // NaN: take the first, which MotionModel then rejects as not finite.
+    if (action && !odometry)
+        odometry = action->getActionByClass<mrpt::obs::CActionRobotMovement2D>();
     const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
     const std::vector<Measurement> measurements =
-        sf ? measurementsOf(*sf) : std::vector<Measurement>{};
+        sf ? measurementsOf(*sf, &m_invalidMeasurements) : std::vector<Measurement>{};
+    std::vector<double> logWBefore = logWeights();
     if (m_cellSize <= 0 && !measurements.empty())
     {  // Grid cells: 1/8 of the sensor's range (a few cells per query, a few landmarks per
        // cell: the fastest of 1/4, 1/8, 1/16, 1/32 on Victoria Park), fixed by the first
@@ -478,7 +497,29 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         for (const auto& e : errors)
             if (e) std::rethrow_exception(e);
     }
+    recoverFromUnderflow(logWBefore);
     m_steps++;
+}
+
+void FastSlamPdf::recoverFromUnderflow(const std::vector<double>& logWBefore)
+{
+    // exp() of anything below this is 0 as a double: a linear-weight filter would be lost.
+    const double zero = std::log(std::numeric_limits<double>::denorm_min());
+    double bestFactor = -std::numeric_limits<double>::infinity();
+    bool anyFinite = false;
+    for (size_t i = 0; i < m_particles.size(); i++)
+    {
+        const double lw = m_particles[i].log_w;
+        if (std::isfinite(lw)) anyFinite = true;
+        const double factor = lw - logWBefore[i];
+        if (factor > bestFactor) bestFactor = factor;  // NaN compares false
+    }
+    if (!(bestFactor >= zero) || !anyFinite) m_underflowSteps++;
+    if (!anyFinite)
+        for (auto& p : m_particles) p.log_w = 0;  // nothing left to rank them by
+    else
+        for (auto& p : m_particles)
+            if (std::isnan(p.log_w)) p.log_w = -std::numeric_limits<double>::infinity();
 }
 
 void FastSlamPdf::prediction_and_update_pfOptimalProposal(

@@ -3,6 +3,7 @@
  * @brief Rawlog to steps, for all three layouts, with validation that names the entry.
  */
 #include <acslam/RawlogReader.h>
+#include <acslam/range_bearing.h>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservationBearingRange.h>
@@ -11,6 +12,7 @@
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/system/filesystem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -46,20 +48,6 @@ struct EntryError
     }
 };
 
-size_t checkBearingRange(const CObservationBearingRange& obs, const EntryError& fail)
-{
-    for (size_t i = 0; i < obs.sensedData.size(); i++)
-    {
-        const auto& d = obs.sensedData[i];
-        if (!std::isfinite(d.range) || !(d.range > 0))
-            fail("measurement " + std::to_string(i) + " has range " + std::to_string(d.range) +
-                 " (must be finite and > 0)");
-        if (!std::isfinite(d.yaw))
-            fail("measurement " + std::to_string(i) + " has a non-finite bearing");
-    }
-    return obs.sensedData.size();
-}
-
 /** Validates the odometry of an action; false if it has none. */
 bool checkAction(const CActionCollection& acts, const EntryError& fail)
 {
@@ -80,6 +68,32 @@ CObservationBearingRange::Ptr bearingRangeOf(const CSensoryFrame& sf)
     return sf.getObservationByClass<CObservationBearingRange>();
 }
 }  // namespace
+
+size_t removeInvalidMeasurements(CObservationBearingRange& obs)
+{
+    SensorLimits limits;
+    limits.maxRange = obs.maxSensorDistance;
+    limits.halfFov = 0.5 * obs.fieldOfView_yaw;
+    if (!(limits.halfFov > 0)) limits.halfFov = M_PI;  // not set: no limit
+    auto& data = obs.sensedData;
+    const size_t before = data.size();
+    data.erase(std::remove_if(data.begin(), data.end(),
+                              [&](const CObservationBearingRange::TMeasurement& d)
+                              {
+                                  SensorLimits l = limits;
+                                  l.stdRange = obs.sensor_std_range;
+                                  l.stdBearing = obs.sensor_std_yaw;
+                                  if (obs.validCovariances)
+                                  {
+                                      l.stdRange = std::sqrt(std::abs(d.covariance(0, 0)));
+                                      l.stdBearing = std::sqrt(std::abs(d.covariance(1, 1)));
+                                  }
+                                  return checkMeasurement(d.range, d.yaw, l) !=
+                                         MeasurementFault::None;
+                              }),
+               data.end());
+    return before - data.size();
+}
 
 Rawlog readRawlog(const std::string& path)
 {
@@ -133,7 +147,10 @@ Rawlog readRawlog(const std::string& path)
             size_t n = 0;
             for (const auto& o : *sf)
                 if (auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o))
-                    n += checkBearingRange(*br, fail);
+                {
+                    log.invalid_measurements += removeInvalidMeasurements(*br);
+                    n += br->sensedData.size();
+                }
             Step step;
             step.action = std::move(pendingAction);
             step.frame = sf;
@@ -179,7 +196,8 @@ Rawlog readRawlog(const std::string& path)
                 step.action->insert(*move);
             }
             if (lastOdometry) odometryAtLastStep = lastOdometry;
-            log.measurements += checkBearingRange(*br, fail);
+            log.invalid_measurements += removeInvalidMeasurements(*br);
+            log.measurements += br->sensedData.size();
             step.frame = pendingFrame;
             step.timestamp = br->timestamp;
             step.entry = entry;
@@ -201,9 +219,12 @@ Rawlog readRawlog(const std::string& path)
                                  ": no odometry (CActionRobotMovement2D or CObservationOdometry)");
     if (log.measurements == 0)
         throw std::runtime_error(
-            path +
-            ": no CObservationBearingRange measurements: acslam needs range-bearing "
-            "landmark observations");
+            path + (log.invalid_measurements
+                        ? ": every bearing-range measurement is invalid (" +
+                              std::to_string(log.invalid_measurements) +
+                              " NaN, infinite, <= 0 or outside the sensor's range or field of view)"
+                        : std::string(": no CObservationBearingRange measurements: acslam needs "
+                                      "range-bearing landmark observations")));
     return log;
 }
 

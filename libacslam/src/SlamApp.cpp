@@ -135,6 +135,12 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
                           mrpt::typemeta::TEnumType<GroundTruthAlignment>::value2name(
                               cfg.run.ground_truth_alignment)
                               .c_str());
+    if (r.invalid_measurements > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n, "%zu invalid measurements skipped, ",
+                           r.invalid_measurements);
+    if (r.underflow_steps > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "%zu steps with every likelihood underflowed, ", r.underflow_steps);
     std::snprintf(buf + n, sizeof(buf) - n,
                   "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
                   r.mean_particles, r.filter_cpu_s);

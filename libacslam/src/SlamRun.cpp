@@ -354,6 +354,8 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         r.steps.push_back(rec);
     }
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
+    r.invalid_measurements += pdf.invalidMeasurements();
+    r.underflow_steps = pdf.underflowSteps();
     r.landmarks = pdf.bestParticle().landmarks.toVector();
     for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
@@ -521,7 +523,10 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
         s.entry = 2 * k + 1;
         in.rawlog.steps.push_back(s);
         if (const auto o = s.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+        {
+            in.rawlog.invalid_measurements += removeInvalidMeasurements(*o);
             in.rawlog.measurements += o->sensedData.size();
+        }
     }
     in.rawlog.entries = 2 * d.steps.size();
     in.truth.assign(d.truePath.begin(), d.truePath.end());  // starts at (0, 0, 0)
@@ -534,6 +539,7 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
 SlamResult runSlam(const SlamConfig& config, const RunInputs& in)
 {
     SlamResult r = runFilter(config, in.rawlog);
+    r.invalid_measurements += in.rawlog.invalid_measurements;
     if (!in.truth.empty())
     {
         r.ground_truth_format = in.truthFormat;
@@ -641,6 +647,8 @@ std::string metricsJson(const SlamResult& r)
         {"landmarks_missed", std::to_string(r.landmarks_missed)},
         {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
         {"peak_memory_mib", num(r.peak_memory_mib)},
+        {"invalid_measurements", std::to_string(r.invalid_measurements)},
+        {"underflow_steps", std::to_string(r.underflow_steps)},
         {"note", quoted(r.note)},
     };
     std::string out = "{\n";

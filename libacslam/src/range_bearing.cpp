@@ -4,6 +4,7 @@
  */
 #include <acslam/range_bearing.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace acslam
@@ -89,6 +90,37 @@ GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S)
     const double b = (-S(1, 0) * nu[0] + S(0, 0) * nu[1]) / det;
     const double d2 = nu[0] * a + nu[1] * b;
     return {-0.5 * d2 - std::log(2 * M_PI) - 0.5 * std::log(det), d2};
+}
+
+MeasurementFault checkMeasurement(double range, double bearing, const SensorLimits& limits)
+{
+    if (!std::isfinite(range) || !std::isfinite(bearing)) return MeasurementFault::NotFinite;
+    if (!(range > 0)) return MeasurementFault::RangeNotPositive;
+    const double marginR = kLimitMarginSigma * std::max(0.0, limits.stdRange);
+    if (limits.maxRange > 0 && range > limits.maxRange + marginR)
+        return MeasurementFault::BeyondMaxRange;
+    const double marginB = kLimitMarginSigma * std::max(0.0, limits.stdBearing);
+    if (limits.halfFov < M_PI && std::abs(wrapAngle(bearing)) > limits.halfFov + marginB)
+        return MeasurementFault::OutsideFieldOfView;
+    return MeasurementFault::None;
+}
+
+const char* toString(MeasurementFault fault)
+{
+    switch (fault)
+    {
+        case MeasurementFault::None:
+            return "valid";
+        case MeasurementFault::NotFinite:
+            return "not finite";
+        case MeasurementFault::RangeNotPositive:
+            return "range <= 0";
+        case MeasurementFault::BeyondMaxRange:
+            return "range beyond the sensor's maximum";
+        case MeasurementFault::OutsideFieldOfView:
+            return "bearing outside the field of view";
+    }
+    return "?";
 }
 
 }  // namespace acslam

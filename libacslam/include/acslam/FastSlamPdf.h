@@ -165,6 +165,13 @@ public:
 
     /** Number of steps processed. */
     size_t stepCount() const { return m_steps; }
+    /** Measurements skipped so far because checkMeasurement() rejected them under the
+     * sensor limits in use (the options' overrides, else the observation's own). */
+    size_t invalidMeasurements() const { return m_invalidMeasurements; }
+    /** Steps so far in which every particle's likelihood underflowed (each step's weight
+     * factor below exp(-744), zero as a double, or not finite). Log weights keep such a step
+     * meaningful; if no weight is finite any more, all become equal. */
+    size_t underflowSteps() const { return m_underflowSteps; }
 
     // The step, for both proposals MRPT may call (the `algorithm` option decides):
     void prediction_and_update_pfStandardProposal(
@@ -183,8 +190,11 @@ public:
         TPose2D sensor;                      //!< sensor pose on the robot
         double minRange, maxRange, halfFov;  //!< [m, m, rad]; maxRange <= 0: unlimited
     };
-    /** The measurements of a sensory frame under the current options (overrides applied). */
-    std::vector<Measurement> measurementsOf(const mrpt::obs::CSensoryFrame& sf) const;
+    /** The valid measurements of a sensory frame under the current options (overrides
+     * applied); `invalid`, if given, is increased by the number skipped as invalid. Throws
+     * std::invalid_argument on a sensor without finite positive noise or a non-finite pose. */
+    std::vector<Measurement> measurementsOf(const mrpt::obs::CSensoryFrame& sf,
+                                            size_t* invalid = nullptr) const;
 
 private:
     struct Association;
@@ -202,6 +212,9 @@ private:
     bool gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov, const Measurement& m,
                    std::array<double, SharedLandmarkMap::kTiers>& radius) const;
     double newLandmarkLogWeight(const Measurement& m) const;
+    /** Counts an underflow step (see underflowSteps()) given the log weights before it, and
+     * makes the weights usable again: NaN ones -inf, all equal if none is finite. */
+    void recoverFromUnderflow(const std::vector<double>& logWBefore);
     void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                         const std::vector<Measurement>& measurements,
                         mrpt::random::CRandomGenerator& rng, Scratch& scratch);
@@ -212,6 +225,8 @@ private:
 
     mrpt::random::CRandomGenerator m_rng{1};
     size_t m_steps = 0;
+    size_t m_invalidMeasurements = 0;
+    size_t m_underflowSteps = 0;
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

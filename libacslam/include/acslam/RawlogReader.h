@@ -6,6 +6,7 @@
 #pragma once
 
 #include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/system/datetime.h>
 
@@ -38,7 +39,9 @@ struct Rawlog
     RawlogLayout layout = RawlogLayout::SensoryFrameFirst;
     std::vector<Step> steps;
     size_t entries = 0;       //!< top-level objects in the file
-    size_t measurements = 0;  //!< bearing-range measurements in all steps
+    size_t measurements = 0;  //!< usable bearing-range measurements in all steps
+    /** Measurements removed by removeInvalidMeasurements() (not in `measurements`). */
+    size_t invalid_measurements = 0;
 };
 
 /** Reads `path` (plain or gzip). Every sensory frame (or, in an observation-only rawlog, every
@@ -46,11 +49,19 @@ struct Rawlog
  * trailing odometry after the last frame is dropped. In an observation-only rawlog the
  * odometry increment becomes a CActionRobotMovement2D with MRPT's default Gaussian model.
  *
+ * Invalid measurements (see removeInvalidMeasurements()) are removed and counted in
+ * Rawlog::invalid_measurements: a sensor that lies once does not stop a replay.
+ *
  * Throws std::runtime_error naming the file and entry on: a missing, truncated or non-rawlog
  * file; an entry of a class that is neither a frame, an action nor an observation; two actions
- * without a frame between them; a non-finite odometry increment; a NaN, infinite, zero or negative
- * range or a non-finite bearing; no odometry or no bearing-range observation at all. */
+ * without a frame between them; a non-finite odometry increment; no odometry or no usable
+ * bearing-range measurement at all. */
 Rawlog readRawlog(const std::string& path);
+
+/** Removes from `obs` every measurement that checkMeasurement() rejects under the
+ * observation's own limits (maxSensorDistance, fieldOfView_yaw, its noise) and returns how
+ * many it removed. */
+size_t removeInvalidMeasurements(mrpt::obs::CObservationBearingRange& obs);
 
 /** Name of a layout, for logs and metrics. */
 std::string toString(RawlogLayout layout);

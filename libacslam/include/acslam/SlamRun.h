@@ -116,7 +116,11 @@ struct SlamResult
     double mean_nees = 0;        //!< over the steps with truth and a covariance; NaN: none
     double landmark_rmse_m = 0;  //!< after matching estimated to true landmarks; NaN: none
     size_t landmarks_matched = 0, landmarks_missed = 0, landmarks_spurious = 0;
-    double peak_memory_mib = 0;           //!< of the whole process after the run
+    double peak_memory_mib = 0;  //!< of the whole process after the run
+    /** Measurements skipped as invalid: removed when the rawlog was read, plus those the
+     * filter rejected under its overridden sensor limits. */
+    size_t invalid_measurements = 0;
+    size_t underflow_steps = 0;           //!< steps where every particle's likelihood underflowed
     std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
 };

@@ -13,6 +13,7 @@
 #include <mrpt/math/TPose2D.h>
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace acslam
 {
@@ -72,5 +73,37 @@ struct GaussianLogLik
     double mahalanobis2;  //!< nu^T S^-1 nu
 };
 GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S);
+
+/** Why a measurement cannot be used. */
+enum class MeasurementFault
+{
+    None,               //!< usable
+    NotFinite,          //!< NaN or infinite range or bearing
+    RangeNotPositive,   //!< range <= 0
+    BeyondMaxRange,     //!< range beyond the sensor's maximum
+    OutsideFieldOfView  //!< bearing outside the sensor's field of view
+};
+
+/** What a sensor can report, for checkMeasurement(). */
+struct SensorLimits
+{
+    double maxRange = 0;    //!< [m]; <= 0 or NaN: unlimited
+    double halfFov = M_PI;  //!< half the field of view [rad]; >= pi or NaN: all around
+    double stdRange = 0;    //!< range noise, 1-sigma [m]
+    double stdBearing = 0;  //!< bearing noise, 1-sigma [rad]
+};
+
+/** Noise margin of checkMeasurement() [sigma]: a true range just inside the maximum, plus
+ * noise, may be reported just beyond it; more than this many sigmas beyond is not noise. */
+constexpr double kLimitMarginSigma = 5.0;
+
+/** Checks one measurement (range [m], bearing [rad], any wrap) against a sensor's limits:
+ * invalid when not finite, when the range is <= 0, when the range exceeds maxRange by more
+ * than kLimitMarginSigma * stdRange, or when the wrapped bearing is outside +-halfFov by more
+ * than kLimitMarginSigma * stdBearing. */
+MeasurementFault checkMeasurement(double range, double bearing, const SensorLimits& limits);
+
+/** A fault's name, for messages and metrics: "not finite", "range <= 0", ... */
+const char* toString(MeasurementFault fault);
 
 }  // namespace acslam
