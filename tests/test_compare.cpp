@@ -147,6 +147,11 @@ TEST_CASE("compare: bad comparison INIs name the section and key", "[compare][ba
     CHECK_THROWS_WITH(
         parse("[Compare]\ndatasets = d\nmethods = ACSLAM\nreference = FastSLAM2\n" + ds),
         Contains("[Compare] reference = FastSLAM2: must be one of the methods"));
+    CHECK_THROWS_WITH(
+        parse("[Compare]\ndatasets = d\nmethods = ACSLAM\n" + ds + "set = FastSLAM\n"),
+        Contains("[d] set = FastSLAM: items are 'Section.key value'"));
+    CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = ACSLAM\n" + ds + "simulat = 1\n"),
+                      Contains("[d] simulat = 1: unknown key (ini, simulate, set)"));
     CHECK_THROWS_WITH(Shard::parse("3/2"), Contains("--shard 3/2"));
     CHECK_THROWS_WITH(Shard::parse("1/x"), Contains("K/N"));
     CHECK_THROWS_WITH(renderReport({dir + "/nothing"}, dir + "/out", "FastSLAM2"),

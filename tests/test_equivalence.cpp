@@ -212,3 +212,56 @@ TEST_CASE("SharedLandmarkMap: candidatesNear equals brute force, after moves and
             CHECK(got == want);
         }
 }
+
+TEST_CASE("SharedLandmarkMap: eraseByMovingLast keeps contents and grid equal to a plain vector",
+          "[map]")
+{
+    mrpt::random::CRandomGenerator rng(21);
+    SharedLandmarkMap map;
+    map.setCellSize(2.0);
+    std::vector<Landmark> ref;
+    for (int i = 0; i < 300; i++)
+    {
+        ref.push_back(randomLandmark(rng, 30));
+        map.push_back(ref.back());
+    }
+    const SharedLandmarkMap before = map;  // shares chunks: erasing must not touch it
+    for (int k = 0; k < 400; k++)
+    {
+        if (k % 3 == 0 || ref.empty())
+        {
+            ref.push_back(randomLandmark(rng, 30));
+            map.push_back(ref.back());
+            continue;
+        }
+        const size_t i = rng.drawUniform32bit() % ref.size();
+        ref[i] = ref.back();
+        ref.pop_back();
+        map.eraseByMovingLast(i);
+    }
+    REQUIRE(map.size() == ref.size());
+    for (size_t i = 0; i < ref.size(); i++) REQUIRE(map[i].mean == ref[i].mean);
+    REQUIRE(before.size() == 300);
+    for (int q = 0; q < 100; q++)
+    {
+        const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);
+        std::array<double, SharedLandmarkMap::kTiers> radius{};
+        radius.fill(rng.drawUniform(0.0, 8.0));
+        std::vector<uint32_t> got, want;
+        map.candidatesNear(cx, cy, radius, got);
+        for (size_t i = 0; i < ref.size(); i++)
+            if ((ref[i].mean - Vector2(cx, cy)).norm() <= radius[0])
+                want.push_back(static_cast<uint32_t>(i));
+        CHECK(got == want);
+    }
+    while (!ref.empty())
+    {
+        map.eraseByMovingLast(0);
+        ref[0] = ref.back();
+        ref.pop_back();
+    }
+    CHECK(map.empty());
+    std::vector<uint32_t> none;
+    map.candidatesNear(0, 0, std::array<double, SharedLandmarkMap::kTiers>{}, none);
+    CHECK(none.empty());
+}

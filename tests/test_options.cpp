@@ -106,5 +106,11 @@ TEST_CASE("INI errors name the section and key", "[options][bad-input]")
                    "[PF_options] sampleSize = 100: ACSLAM starts with"));
     CHECK(contains(errorOf("[PF_options]\nBETA=2\n"), "BETA = 2: must be in [0, 1]"));
     CHECK(contains(errorOf("[SLAM_App]\nrandom_seed=-3\n"), "random_seed = -3"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\nlandmark_existence = true\nuse_landmark_ids = true\n"),
+                   "[FastSLAM] landmark_existence = true: needs use_landmark_ids = false"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\nexistence_prune_below = 1\n"),
+                   "[FastSLAM] existence_prune_below = 1: must be < existence_hit"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\nexistence_miss = 0\n"),
+                   "[FastSLAM] existence_miss = 0: must be > 0"));
     CHECK(errorOf(pf) == "");
 }

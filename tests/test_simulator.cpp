@@ -264,3 +264,48 @@ TEST_CASE("every ini/ file with a [Simulator] section loads", "[simulator]")
     }
     CHECK(n >= 4);
 }
+
+TEST_CASE(
+    "clutter: Poisson count per scan, uniform in the field of view, true detections unchanged",
+    "[simulator]")
+{
+    const std::string world =
+        "landmark_boxes = -20 -20 60 20 150\ncommands = forward 1 x300\nmax_range = 8\n"
+        "field_of_view_deg = 120\nlaser = false\n";
+    const Dataset clean = Simulator(noiseFree(world)).run();
+    const SimulatorOptions o = noiseFree(world + "clutter_rate = 2\n");
+    const Dataset cluttered = Simulator(o).run();
+    REQUIRE(clean.steps.size() == cluttered.steps.size());
+    size_t clutter = 0, maxPerScan = 0;
+    double sumRange2 = 0;
+    for (size_t k = 0; k < clean.steps.size(); k++)
+    {
+        const auto a =
+            clean.steps[k].frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+        const auto b =
+            cluttered.steps[k].frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+        REQUIRE(b->sensedData.size() >= a->sensedData.size());
+        for (size_t i = 0; i < a->sensedData.size(); i++)  // the true ones come first, unchanged
+        {
+            CHECK(b->sensedData[i].range == a->sensedData[i].range);
+            CHECK(b->sensedData[i].landmarkID == a->sensedData[i].landmarkID);
+        }
+        const size_t n = b->sensedData.size() - a->sensedData.size();
+        for (size_t i = a->sensedData.size(); i < b->sensedData.size(); i++)
+        {
+            const auto& m = b->sensedData[i];
+            CHECK(m.landmarkID == -1);
+            CHECK(m.range >= o.min_range);
+            CHECK(m.range <= o.max_range);
+            CHECK(std::abs(m.yaw) <= o.field_of_view / 2);
+            sumRange2 += double(m.range) * m.range;
+        }
+        clutter += n;
+        maxPerScan = std::max(maxPerScan, n);
+    }
+    const double perScan = double(clutter) / clean.steps.size();
+    CHECK(perScan == Approx(2.0).margin(0.25));  // 301 scans: 3.1 standard errors
+    CHECK(maxPerScan >= 4);                      // a Poisson count, not a constant
+    // Uniform in area: E[r^2] = (min^2 + max^2) / 2.
+    CHECK(sumRange2 / clutter == Approx((0.01 + 64) / 2).epsilon(0.08));
+}

@@ -387,3 +387,36 @@ TEST_CASE("a step where every particle's likelihood underflows recovers and is c
         CHECK((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi)));
     }
 }
+
+TEST_CASE("landmark existence prunes a landmark seen once, keeps those seen again", "[slam]")
+{
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        FastSlamPdf pdf(10);
+        pdf.options.algorithm = a;
+        pdf.options.landmark_existence = true;
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        // The robot stands still (no action); the sensor sees 10 m, 180 deg.
+        pf.executeOn(pdf, nullptr,
+                     measurementFrame({{3.0f, 0.0f, -1}, {5.0f, 0.8f, -1}, {4.0f, -0.5f, -1}})
+                         .get());  // the third is clutter, never seen again
+        REQUIRE(pdf.bestParticle().landmarks.size() == 3);
+        for (int k = 0; k < 5; k++)
+            pf.executeOn(pdf, nullptr,
+                         measurementFrame({{3.0f, 0.0f, -1}, {5.0f, 0.8f, -1}}).get());
+        const auto& map = pdf.bestParticle().landmarks;
+        REQUIRE(map.size() == 2);
+        CHECK(map[0].mean.x() == Approx(3.0).margin(1e-6));
+        CHECK(map[1].mean.norm() == Approx(5.0).margin(1e-6));
+        CHECK(map[0].existence == Approx(pdf.options.existence_max));
+        CHECK(pdf.prunedLandmarks() == pdf.particlesCount());  // one per particle
+        // Unseen while in view: from 5 down by 1 per step, below 0.5 after the fifth.
+        for (int k = 0; k < 4; k++) pf.executeOn(pdf, nullptr, measurementFrame({}).get());
+        CHECK(pdf.bestParticle().landmarks.size() == 2);
+        pf.executeOn(pdf, nullptr, measurementFrame({}).get());
+        CHECK(pdf.bestParticle().landmarks.empty());
+    }
+}

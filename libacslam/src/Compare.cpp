@@ -338,6 +338,17 @@ std::string duration(double s)
 // ---------------------------------------------------------------------------------------------
 // Options
 // ---------------------------------------------------------------------------------------------
+mrpt::config::CConfigFileMemory DatasetSpec::loadIni() const
+{
+    std::ifstream file(ini);
+    std::stringstream text;
+    text << file.rdbuf();
+    if (!file) throw std::runtime_error(ini + ": cannot read");
+    mrpt::config::CConfigFileMemory out(text.str());
+    for (const auto& [section, key, value] : set) out.write(section, key, value);
+    return out;
+}
+
 CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
                                        const std::string& baseDir)
 {
@@ -362,14 +373,29 @@ CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
         std::vector<std::string> keys;
         ini.getAllKeys(name, keys);
         for (const auto& k : keys)
-            requireKey(k == "ini" || k == "simulate", name, k, ini.read_string(name, k, ""),
-                       "unknown key (ini, simulate)");
+            requireKey(k == "ini" || k == "simulate" || k == "set", name, k,
+                       ini.read_string(name, k, ""), "unknown key (ini, simulate, set)");
         DatasetSpec d;
         d.name = name;
         d.ini = detail::resolvePath(ini.read_string(name, "ini", ""), baseDir);
         requireKey(!d.ini.empty(), name, "ini", d.ini, "the dataset's run INI is required");
         requireKey(mrpt::system::fileExists(d.ini), name, "ini", d.ini, "no such file");
         d.simulate = detail::readBool(ini, name, "simulate", false);
+        const std::string set = ini.read_string(name, "set", "");
+        std::istringstream items(set);
+        for (std::string item; std::getline(items, item, ',');)
+        {
+            std::istringstream ss(item);
+            std::string target, value;
+            ss >> target >> value;
+            std::string extra;
+            if (ss >> extra) value.clear();  // more than two words
+            const size_t dot = target.find('.');
+            requireKey(
+                dot != std::string::npos && dot > 0 && dot + 1 < target.size() && !value.empty(),
+                name, "set", set, "items are 'Section.key value', e.g. 'FastSLAM.num_threads 2'");
+            d.set.push_back({target.substr(0, dot), target.substr(dot + 1), value});
+        }
         o.datasets.push_back(d);
     }
     const std::string ms = ini.read_string(kSection, "methods", "");
@@ -461,8 +487,8 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
     std::vector<std::optional<RunInputs>> replay(o.datasets.size());
     for (size_t d = 0; d < o.datasets.size(); d++)
     {
-        const mrpt::config::CConfigFile ini(o.datasets[d].ini);
-        base[d] = SlamConfig::fromIni(ini, mrpt::system::extractFileDirectory(o.datasets[d].ini));
+        base[d] = SlamConfig::fromIni(o.datasets[d].loadIni(),
+                                      mrpt::system::extractFileDirectory(o.datasets[d].ini));
     }
     for (const Job& job : jobs)
     {
@@ -471,10 +497,8 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
         const RunInputs* in = nullptr;
         if (ds.simulate)
         {
-            const mrpt::config::CConfigFile ini(ds.ini);
-            SimulatorOptions so;
-            so.loadFromConfigFile(ini, "Simulator");
-            so.base_dir = mrpt::system::extractFileDirectory(ds.ini);
+            SimulatorOptions so =
+                loadSimulatorOptions(ds.loadIni(), mrpt::system::extractFileDirectory(ds.ini));
             so.random_seed = job.seed;
             simulated = runInputsOf(Simulator(so).run(), ds.name);
             in = &simulated;

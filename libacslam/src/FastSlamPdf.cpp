@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace acslam
 {
@@ -46,6 +47,7 @@ void FastSlamPdf::reset(size_t numParticles)
     m_steps = 0;
     m_invalidMeasurements = 0;
     m_underflowSteps = 0;
+    m_prunedLandmarks = 0;
 }
 
 std::vector<double> FastSlamPdf::logWeights() const
@@ -93,6 +95,35 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
     return cov / sw;
 }
 
+FastSlamPdf::SensorView FastSlamPdf::viewOf(const mrpt::obs::CObservationBearingRange& obs) const
+{
+    const auto& sp = obs.sensorLocationOnRobot;
+    SensorView v;
+    v.sensor =
+        options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()} : options.sensor_pose;
+    if (!std::isfinite(v.sensor.x) || !std::isfinite(v.sensor.y) || !std::isfinite(v.sensor.phi))
+        throw std::invalid_argument("bearing-range observation with a non-finite sensor pose");
+    v.minRange = options.min_range >= 0 ? options.min_range : obs.minSensorDistance;
+    v.maxRange = options.max_range > 0 ? options.max_range : obs.maxSensorDistance;
+    const double fov = options.field_of_view > 0 ? options.field_of_view : obs.fieldOfView_yaw;
+    v.halfFov = fov > 0 ? 0.5 * fov : M_PI;
+    v.varRange = options.std_range > 0 ? mrpt::square(options.std_range)
+                                       : mrpt::square(obs.sensor_std_range);
+    v.varBearing = options.std_bearing > 0 ? mrpt::square(options.std_bearing)
+                                           : mrpt::square(obs.sensor_std_yaw);
+    return v;
+}
+
+std::vector<FastSlamPdf::SensorView> FastSlamPdf::sensorViewsOf(
+    const mrpt::obs::CSensoryFrame& sf) const
+{
+    std::vector<SensorView> out;
+    for (const auto& o : sf)
+        if (const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get()))
+            out.push_back(viewOf(*obs));
+    return out;
+}
+
 std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
     const mrpt::obs::CSensoryFrame& sf, size_t* invalid) const
 {
@@ -101,26 +132,16 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
     {
         const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get());
         if (!obs) continue;
-        const auto& sp = obs->sensorLocationOnRobot;
-        const TPose2D sensor = options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()}
-                                                               : options.sensor_pose;
-        const double minRange = options.min_range >= 0 ? options.min_range : obs->minSensorDistance;
-        const double maxRange = options.max_range > 0 ? options.max_range : obs->maxSensorDistance;
-        const double fov = options.field_of_view > 0 ? options.field_of_view : obs->fieldOfView_yaw;
-        if (!std::isfinite(sensor.x) || !std::isfinite(sensor.y) || !std::isfinite(sensor.phi))
-            throw std::invalid_argument("bearing-range observation with a non-finite sensor pose");
+        const SensorView view = viewOf(*obs);
         for (const auto& d : obs->sensedData)
         {
-            double varRange = mrpt::square(obs->sensor_std_range);
-            double varBearing = mrpt::square(obs->sensor_std_yaw);
-            double covRB = 0;
+            double varRange = view.varRange, varBearing = view.varBearing, covRB = 0;
             if (obs->validCovariances)
             {
-                varRange = d.covariance(0, 0), varBearing = d.covariance(1, 1);
-                covRB = d.covariance(0, 1);
+                if (options.std_range <= 0) varRange = d.covariance(0, 0);
+                if (options.std_bearing <= 0) varBearing = d.covariance(1, 1);
+                if (options.std_range <= 0 && options.std_bearing <= 0) covRB = d.covariance(0, 1);
             }
-            if (options.std_range > 0) varRange = mrpt::square(options.std_range), covRB = 0;
-            if (options.std_bearing > 0) varBearing = mrpt::square(options.std_bearing), covRB = 0;
             if (!(varRange > 0) || !(varBearing > 0) || !std::isfinite(varRange) ||
                 !std::isfinite(varBearing) || !std::isfinite(covRB))
                 throw std::invalid_argument(
@@ -128,8 +149,8 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
                     "(sensor_std_range / sensor_std_yaw): set std_range and std_bearing_deg in "
                     "[FastSLAM]");
             SensorLimits limits;
-            limits.maxRange = maxRange;
-            limits.halfFov = fov > 0 ? 0.5 * fov : M_PI;
+            limits.maxRange = view.maxRange;
+            limits.halfFov = view.halfFov;
             limits.stdRange = std::sqrt(varRange), limits.stdBearing = std::sqrt(varBearing);
             if (checkMeasurement(d.range, d.yaw, limits) != MeasurementFault::None)
             {
@@ -140,8 +161,8 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
             m.z = {d.range, wrapAngle(d.yaw)};
             m.R << varRange, covRB, covRB, varBearing;
             m.id = d.landmarkID;
-            m.sensor = sensor;
-            m.minRange = minRange, m.maxRange = maxRange, m.halfFov = 0.5 * fov;
+            m.sensor = view.sensor;
+            m.minRange = view.minRange, m.maxRange = view.maxRange, m.halfFov = view.halfFov;
             if (options.use_landmark_ids && m.id < 0)
                 throw std::invalid_argument(
                     "use_landmark_ids = true but a measurement has landmarkID = -1");
@@ -269,13 +290,69 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
 }
 
 void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
-                                   const Measurement& m)
+                                   const Measurement& m, Scratch& scratch)
 {
     p.landmarks.modify(index, [&](Landmark& lm)
                        { updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R); });
+    markSeen(p, index, scratch);
 }
 
-void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m)
+void FastSlamPdf::markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const
+{
+    if (!options.landmark_existence) return;
+    p.landmarks.modify(i,
+                       [&](Landmark& lm)
+                       {
+                           lm.existence = static_cast<float>(std::min(
+                               options.existence_max, lm.existence + options.existence_hit));
+                       });
+    scratch.seen.push_back(static_cast<uint32_t>(i));
+}
+
+size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views,
+                                    size_t before, Scratch& scratch) const
+{
+    std::sort(scratch.seen.begin(), scratch.seen.end());
+    scratch.pruned.clear();
+    for (const SensorView& v : views)
+    {
+        if (!(v.maxRange > 0)) continue;  // no range limit: no evidence of absence
+        const TPose2D s = compose(p.pose, v.sensor);
+        std::array<double, SharedLandmarkMap::kTiers> radius;
+        radius.fill(v.maxRange);
+        p.landmarks.candidatesNear(s.x, s.y, radius, scratch.candidates);
+        for (const uint32_t i : scratch.candidates)
+        {
+            if (i >= before || std::binary_search(scratch.seen.begin(), scratch.seen.end(), i))
+                continue;
+            const Landmark& lm = p.landmarks[i];
+            const double dx = lm.mean[0] - s.x, dy = lm.mean[1] - s.y;
+            const double r = std::hypot(dx, dy);
+            const double spread = eigenvalueBound(lm.cov);
+            const double marginR = 3 * std::sqrt(v.varRange + spread);
+            if (!(r > v.minRange + marginR && r < v.maxRange - marginR)) continue;
+            if (v.halfFov < M_PI)
+            {
+                const double marginB = 3 * std::sqrt(v.varBearing + spread / (r * r));
+                if (!(std::abs(wrapAngle(std::atan2(dy, dx) - s.phi)) < v.halfFov - marginB))
+                    continue;
+            }
+            p.landmarks.modify(
+                i, [&](Landmark& l) { l.existence -= static_cast<float>(options.existence_miss); });
+            if (p.landmarks[i].existence < options.existence_prune_below)
+                scratch.pruned.push_back(i);
+        }
+    }
+    // Descending, so that each landmark moved into a freed slot is one that stays.
+    std::sort(scratch.pruned.rbegin(), scratch.pruned.rend());
+    scratch.pruned.erase(std::unique(scratch.pruned.begin(), scratch.pruned.end()),
+                         scratch.pruned.end());
+    for (const uint32_t i : scratch.pruned) p.landmarks.eraseByMovingLast(i);
+    return scratch.pruned.size();
+}
+
+void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m,
+                              Scratch& scratch)
 {
     p.landmarks.setCellSize(m_cellSize);
     if (options.use_landmark_ids)
@@ -284,15 +361,16 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
         const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
         if (it->second < p.landmarks.size())
         {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
-            updateLandmarkAt(p, it->second, x, m);
+            updateLandmarkAt(p, it->second, x, m, scratch);
             return;
         }
         if (it->second != p.landmarks.size())
             throw std::logic_error("known-association landmark tables diverged");
         (void)inserted;
     }
-    p.landmarks.push_back(
-        initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1));
+    Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
+    if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
+    p.landmarks.push_back(lm);
 }
 
 namespace
@@ -310,8 +388,11 @@ TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rn
 
 void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                                  const std::vector<Measurement>& measurements,
+                                 const std::vector<SensorView>& views,
                                  mrpt::random::CRandomGenerator& rng, Scratch& scratch)
 {
+    const size_t before = p.landmarks.size();
+    scratch.seen.clear();
     const Matrix3 J = composeJacobianIncrement(p.pose);
     PoseGaussian pose;
     pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
@@ -326,13 +407,14 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 const Association a = associate(scratch, p, p.pose, nullptr, m, false);
                 if (a.index < 0)
                 {
-                    addLandmark(p, p.pose, m);
+                    addLandmark(p, p.pose, m, scratch);
                     logW += newLandmarkLogWeight(m);
                     continue;
                 }
                 logW += a.logLik;
                 p.landmarks.modify(a.index,
                                    [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
+                markSeen(p, a.index, scratch);
             }
             break;
         }
@@ -360,10 +442,10 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             {
                 if (index < 0)
                 {
-                    addLandmark(p, p.pose, *m);
+                    addLandmark(p, p.pose, *m, scratch);
                     continue;
                 }
-                updateLandmarkAt(p, index, p.pose, *m);
+                updateLandmarkAt(p, index, p.pose, *m, scratch);
             }
             break;
         }
@@ -378,19 +460,21 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     options.pose_uncertainty_in_association ? &pose.cov : nullptr, m, true);
                 if (a.index < 0)
                 {
-                    addLandmark(p, pose.mean, m);
+                    addLandmark(p, pose.mean, m, scratch);
                     logW += newLandmarkLogWeight(m);
                     continue;
                 }
                 logW += a.logLik;  // eq. 3, at the pose before this correction
                 correctPose(pose, a.pred, a.Q, m.z);
-                updateLandmarkAt(p, a.index, pose.mean, m);
+                updateLandmarkAt(p, a.index, pose.mean, m, scratch);
             }
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
                                                                    : sampleGaussian(pose, rng);
             break;
         }
     }
+    if (options.landmark_existence)
+        scratch.prunedTotal += updateExistence(p, views, before, scratch);
 }
 
 void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)
@@ -451,6 +535,10 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
     const std::vector<Measurement> measurements =
         sf ? measurementsOf(*sf, &m_invalidMeasurements) : std::vector<Measurement>{};
+    if (options.landmark_existence && options.use_landmark_ids)
+        throw std::invalid_argument("landmark_existence needs use_landmark_ids = false");
+    const std::vector<SensorView> views =
+        sf && options.landmark_existence ? sensorViewsOf(*sf) : std::vector<SensorView>{};
     std::vector<double> logWBefore = logWeights();
     if (m_cellSize <= 0 && !measurements.empty())
     {  // Grid cells: 1/8 of the sensor's range (a few cells per query, a few landmarks per
@@ -465,7 +553,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     {
         if (m_scratch.empty()) m_scratch.resize(1);
         for (auto& p : m_particles)
-            updateParticle(p.d, p.log_w, motion, measurements, m_rng, m_scratch[0]);
+            updateParticle(p.d, p.log_w, motion, measurements, views, m_rng, m_scratch[0]);
     }
     else
     {
@@ -483,7 +571,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             {
                 for (size_t i = t * n / threads; i < (t + 1) * n / threads; i++)
                     updateParticle(m_particles[i].d, m_particles[i].log_w, motion, measurements,
-                                   m_slotRng[i], m_scratch[t]);
+                                   views, m_slotRng[i], m_scratch[t]);
             }
             catch (...)
             {
@@ -498,6 +586,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             if (e) std::rethrow_exception(e);
     }
     recoverFromUnderflow(logWBefore);
+    for (Scratch& sc : m_scratch) m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
     m_steps++;
 }
 

@@ -26,6 +26,11 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     tournament_size = readUnsigned(c, s, "tournament_size", tournament_size);
     num_threads = readUnsigned(c, s, "num_threads", num_threads);
     requireKey(num_threads <= 256, s, "num_threads", num_threads, "must be at most 256");
+    landmark_existence = readBool(c, s, "landmark_existence", landmark_existence);
+    existence_hit = readDouble(c, s, "existence_hit", existence_hit);
+    existence_miss = readDouble(c, s, "existence_miss", existence_miss);
+    existence_max = readDouble(c, s, "existence_max", existence_max);
+    existence_prune_below = readDouble(c, s, "existence_prune_below", existence_prune_below);
     std_range = readDouble(c, s, "std_range", std_range);
     std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
     min_range = readDouble(c, s, "min_range", min_range);
@@ -46,6 +51,15 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     requireKey(max_particles >= min_particles, s, "max_particles", max_particles,
                "must be >= min_particles");
     requireKey(tournament_size >= 1, s, "tournament_size", tournament_size, "must be >= 1");
+    requireKey(!(landmark_existence && use_landmark_ids), s, "landmark_existence",
+               landmark_existence,
+               "needs use_landmark_ids = false (known landmarks are not pruned)");
+    requireKey(existence_hit > 0, s, "existence_hit", existence_hit, "must be > 0");
+    requireKey(existence_miss > 0, s, "existence_miss", existence_miss, "must be > 0");
+    requireKey(existence_max >= existence_hit, s, "existence_max", existence_max,
+               "must be >= existence_hit");
+    requireKey(existence_prune_below < existence_hit, s, "existence_prune_below",
+               existence_prune_below, "must be < existence_hit (else every landmark is pruned)");
     requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
     requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
     requireKey(max_range >= 0, s, "max_range", max_range, "must be >= 0");
@@ -80,6 +94,16 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "num_threads", num_threads,
              "0: one thread, one random stream (earlier versions' results); N >= 1: N threads, "
              "a stream per particle, same results for every N");
+    writeKey(c, s, "landmark_existence", landmark_existence,
+             "true: score each landmark (log-odds), prune those that fall below "
+             "existence_prune_below; needs use_landmark_ids = false");
+    writeKey(c, s, "existence_hit", existence_hit,
+             "score of a new landmark, added each time it is associated");
+    writeKey(c, s, "existence_miss", existence_miss,
+             "subtracted each step it is well inside the sensor's range and view but not seen");
+    writeKey(c, s, "existence_max", existence_max, "the score's cap");
+    writeKey(c, s, "existence_prune_below", existence_prune_below,
+             "a landmark whose score falls below this is removed");
     writeKey(c, s, "std_range", std_range, "range noise, 1-sigma [m]; 0: from each observation");
     writeDegrees(c, s, "std_bearing_deg", std_bearing,
                  "bearing noise, 1-sigma [deg]; 0: from each observation");

@@ -156,6 +156,30 @@ void SharedLandmarkMap::push_back(const Landmark& lm)
     if (m_cellSize > 0) file(static_cast<uint32_t>(i), lm);
 }
 
+void SharedLandmarkMap::eraseByMovingLast(size_t i)
+{
+    if (i >= m_size) throw std::out_of_range("SharedLandmarkMap: erase index out of range");
+    const size_t last = m_size - 1;
+    const auto unfile = [&](size_t k)
+    {
+        const Vector2& m = (*this)[k].mean;
+        remove(m_grid, static_cast<uint32_t>(k), cellCoordinate(m[0]), cellCoordinate(m[1]));
+    };
+    if (m_cellSize > 0)
+    {
+        unfile(i);
+        if (i != last) unfile(last);
+    }
+    if (i != last)
+    {
+        const Landmark moved = (*this)[last];
+        writable(i) = moved;
+        if (m_cellSize > 0) file(static_cast<uint32_t>(i), moved);
+    }
+    m_size--;
+    if (m_size % kChunkSize == 0) m_chunks.pop_back();
+}
+
 Landmark& SharedLandmarkMap::writable(size_t i)
 {
     return unshared(m_chunks[i / kChunkSize]).items[i % kChunkSize];

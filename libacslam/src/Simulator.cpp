@@ -251,6 +251,9 @@ void SimulatorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c
                detection_probability, "must be in [0, 1]");
     occlusion_by_walls = readBool(c, s, "occlusion_by_walls", occlusion_by_walls);
     hide_landmark_ids = readBool(c, s, "hide_landmark_ids", hide_landmark_ids);
+    clutter_rate = readDouble(c, s, "clutter_rate", clutter_rate);
+    requireKey(clutter_rate >= 0 && clutter_rate <= 1000, s, "clutter_rate", clutter_rate,
+               "must be in [0, 1000] (false detections per scan)");
 
     laser = readBool(c, s, "laser", laser);
     laser_beams = readUnsigned(c, s, "laser_beams", laser_beams);
@@ -329,6 +332,9 @@ void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "occlusion_by_walls", occlusion_by_walls, "walls hide the poles behind them");
     writeKey(c, s, "hide_landmark_ids", hide_landmark_ids,
              "write landmarkID = -1 (no known association)");
+    writeKey(c, s, "clutter_rate", clutter_rate,
+             "false detections per scan (Poisson mean), uniform over the field of view, "
+             "landmarkID -1");
     writeKey(c, s, "laser", laser, "add a CObservation2DRangeScan to every frame");
     writeKey(c, s, "laser_beams", laser_beams, "laser beams");
     writeDegrees(c, s, "laser_field_of_view_deg", laser_field_of_view, "laser aperture [deg]");
@@ -479,6 +485,27 @@ CObservationBearingRange::Ptr Simulator::observeLandmarks(const TPose2D& x,
     return obs;
 }
 
+void Simulator::addClutter(CObservationBearingRange& obs, mrpt::random::CRandomGenerator& rng) const
+{
+    const SimulatorOptions& o = m_opts;
+    if (!(o.clutter_rate > 0)) return;
+    // Poisson count by multiplying uniforms (Knuth); the rate is small.
+    const double limit = std::exp(-o.clutter_rate);
+    size_t n = 0;
+    for (double prod = rng.drawUniform(0.0, 1.0); prod > limit; prod *= rng.drawUniform(0.0, 1.0))
+        n++;
+    const double r0 = o.min_range * o.min_range, r1 = o.max_range * o.max_range;
+    for (size_t k = 0; k < n; k++)
+    {
+        CObservationBearingRange::TMeasurement m;
+        m.range = static_cast<float>(std::sqrt(rng.drawUniform(r0, r1)));  // uniform in area
+        m.yaw = static_cast<float>(rng.drawUniform(-0.5 * o.field_of_view, 0.5 * o.field_of_view));
+        m.pitch = 0;
+        m.landmarkID = -1;
+        obs.sensedData.push_back(m);
+    }
+}
+
 CObservation2DRangeScan::Ptr Simulator::scanLaser(const TPose2D& x,
                                                   mrpt::random::CRandomGenerator& rng) const
 {
@@ -527,39 +554,59 @@ Dataset Simulator::run() const
     for (size_t i = 0; i < m_landmarks.size(); i++)
         d.landmarks.push_back(
             {m_landmarks[i].x(), m_landmarks[i].y(), static_cast<int64_t>(i + 1)});
-    const double dt = o.commands.empty() ? o.control_dt * o.controls_per_step : o.command_dt;
-    const auto model = toMrpt(o.odometry);
+    mrpt::random::CRandomGenerator clutterRng = clutterRandom();
     for (size_t k = 0; k < d.truePath.size(); k++)
-    {
-        DatasetStep step;
-        step.time = o.start_time + k * dt;
-        // The odometry reading: drawn from the motion model around the true increment.
-        TPose2D reading{0, 0, 0};
-        if (k > 0)
-        {
-            const TPose2D truth = between(d.truePath[k - 1], d.truePath[k]);
-            mrpt::obs::CActionRobotMovement2D a;
-            a.computeFromOdometry(mrpt::poses::CPose2D(truth.x, truth.y, truth.phi), model);
-            reading = MotionModel(a, o.odometry).sample(rng);
-        }
-        step.action = odometryAction(reading, model, step.time);
-        step.frame = mrpt::obs::CSensoryFrame::Create();
-        auto obs = observeLandmarks(d.truePath[k], rng);
-        obs->timestamp = mrpt::Clock::fromDouble(step.time);
-        step.frame->insert(obs);
-        if (o.laser)
-        {
-            auto scan = scanLaser(d.truePath[k], rng);
-            scan->timestamp = obs->timestamp;
-            step.frame->insert(scan);
-        }
-        d.steps.push_back(step);
-    }
+        d.steps.push_back(simulateStep(k > 0 ? &d.truePath[k - 1] : nullptr, d.truePath[k],
+                                       o.start_time + k * stepPeriod(), rng, clutterRng));
     return d;
 }
 
-Dataset simulateToFiles(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir,
-                        const std::string& prefix, std::optional<uint32_t> seed)
+double Simulator::stepPeriod() const
+{
+    return m_opts.commands.empty() ? m_opts.control_dt * m_opts.controls_per_step
+                                   : m_opts.command_dt;
+}
+
+mrpt::random::CRandomGenerator Simulator::clutterRandom() const
+{
+    // A stream of its own, so that clutter leaves every other draw as it is without clutter.
+    return mrpt::random::CRandomGenerator(m_opts.random_seed ^ 0xC1077E4u);
+}
+
+DatasetStep Simulator::simulateStep(const TPose2D* previous, const TPose2D& pose, double time,
+                                    mrpt::random::CRandomGenerator& rng,
+                                    mrpt::random::CRandomGenerator& clutterRng) const
+{
+    const SimulatorOptions& o = m_opts;
+    const auto model = toMrpt(o.odometry);
+    DatasetStep step;
+    step.time = time;
+    // The odometry reading: drawn from the motion model around the true increment.
+    TPose2D reading{0, 0, 0};
+    if (previous)
+    {
+        const TPose2D truth = between(*previous, pose);
+        mrpt::obs::CActionRobotMovement2D a;
+        a.computeFromOdometry(mrpt::poses::CPose2D(truth.x, truth.y, truth.phi), model);
+        reading = MotionModel(a, o.odometry).sample(rng);
+    }
+    step.action = odometryAction(reading, model, step.time);
+    step.frame = mrpt::obs::CSensoryFrame::Create();
+    auto obs = observeLandmarks(pose, rng);
+    addClutter(*obs, clutterRng);
+    obs->timestamp = mrpt::Clock::fromDouble(step.time);
+    step.frame->insert(obs);
+    if (o.laser)
+    {
+        auto scan = scanLaser(pose, rng);
+        scan->timestamp = obs->timestamp;
+        step.frame->insert(scan);
+    }
+    return step;
+}
+
+SimulatorOptions loadSimulatorOptions(const mrpt::config::CConfigFileBase& ini,
+                                      const std::string& iniDir)
 {
     const std::string section = "Simulator";
     if (!ini.sectionExists(section)) throw std::invalid_argument("INI has no [Simulator] section");
@@ -572,6 +619,14 @@ Dataset simulateToFiles(const mrpt::config::CConfigFileBase& ini, const std::str
     }
     opts.loadFromConfigFile(ini, section);
     opts.base_dir = iniDir;
+    return opts;
+}
+
+Dataset simulateToFiles(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir,
+                        const std::string& prefix, std::optional<uint32_t> seed)
+{
+    const std::string section = "Simulator";
+    SimulatorOptions opts = loadSimulatorOptions(ini, iniDir);
     if (seed) opts.random_seed = *seed;
     const Dataset d = Simulator(opts).run();
     writeDataset(d, prefix);

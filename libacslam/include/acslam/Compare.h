@@ -8,6 +8,8 @@
 
 #include <acslam/SlamRun.h>
 
+#include <mrpt/config/CConfigFileMemory.h>
+#include <array>
 #include <iosfwd>
 #include <map>
 #include <string>
@@ -31,6 +33,11 @@ struct DatasetSpec
     std::string name;
     std::string ini;        //!< run INI ([SLAM_App], [PF_options], [FastSLAM], ...), resolved
     bool simulate = false;  //!< true: re-simulate its [Simulator] with noise seed = run seed
+    /** Keys set over those of `ini`: INI "Section.key value, ..." (e.g. "Simulator.clutter_rate
+     * 2, FastSLAM.landmark_existence true"), as {section, key, value}. */
+    std::vector<std::array<std::string, 3>> set;
+    /** The dataset's INI with `set` applied. */
+    mrpt::config::CConfigFileMemory loadIni() const;
 };
 
 /** Section [Compare] of a comparison INI and the dataset sections it names. */

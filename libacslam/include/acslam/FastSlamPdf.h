@@ -118,6 +118,18 @@ public:
          * so the output is the same for every N >= 1 (but not that of 0). */
         unsigned num_threads = 0;
 
+        /** Landmark existence (unknown associations only), after Montemerlo's FastSLAM: each
+         * landmark has a log-odds score, existence_hit when created, + existence_hit when
+         * associated (at most existence_max), - existence_miss after each step in which it was
+         * well inside the sensor's range and field of view (by 3 sigma of the noise and of its
+         * covariance) yet not associated; it is removed when its score drops below
+         * existence_prune_below. A sensor without a maximum range gives no negative evidence. */
+        bool landmark_existence = false;
+        double existence_hit = 1.0;
+        double existence_miss = 1.0;
+        double existence_max = 5.0;
+        double existence_prune_below = 0.5;
+
         // Sensor model overrides (0 or negative: take the value of each observation)
         double std_range = 0;                 //!< range noise, 1-sigma [m]
         double std_bearing = 0;               //!< bearing noise, 1-sigma [rad]; INI key in degrees
@@ -165,6 +177,8 @@ public:
 
     /** Number of steps processed. */
     size_t stepCount() const { return m_steps; }
+    /** Landmarks removed so far by landmark_existence, over all particles. */
+    size_t prunedLandmarks() const { return m_prunedLandmarks; }
     /** Measurements skipped so far because checkMeasurement() rejected them under the
      * sensor limits in use (the options' overrides, else the observation's own). */
     size_t invalidMeasurements() const { return m_invalidMeasurements; }
@@ -190,6 +204,16 @@ public:
         TPose2D sensor;                      //!< sensor pose on the robot
         double minRange, maxRange, halfFov;  //!< [m, m, rad]; maxRange <= 0: unlimited
     };
+    /** A sensor as the options see it (overrides applied). */
+    struct SensorView
+    {
+        TPose2D sensor;                      //!< sensor pose on the robot
+        double minRange, maxRange, halfFov;  //!< [m, m, rad]; maxRange <= 0: unlimited
+        double varRange, varBearing;         //!< noise [m^2, rad^2]
+    };
+    /** The view of each bearing-range observation of a frame, with or without measurements. */
+    std::vector<SensorView> sensorViewsOf(const mrpt::obs::CSensoryFrame& sf) const;
+
     /** The valid measurements of a sensory frame under the current options (overrides
      * applied); `invalid`, if given, is increased by the number skipped as invalid. Throws
      * std::invalid_argument on a sensor without finite positive noise or a non-finite pose. */
@@ -203,7 +227,18 @@ private:
     {
         std::vector<uint32_t> candidates;
         std::vector<std::pair<int, const Measurement*>> updates;
+        std::vector<uint32_t> seen;    //!< landmarks associated in this step
+        std::vector<uint32_t> pruned;  //!< landmarks to remove after this step
+        size_t prunedTotal = 0;        //!< landmarks removed, not yet added to the total
     };
+    SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
+    /** landmark_existence: + existence_hit for landmark i (seen this step). */
+    void markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const;
+    /** landmark_existence: negative evidence for the landmarks in view of `views` that were not
+     * seen, and removal of those that fall below the threshold; `before`: the map's size
+     * before this step (newer landmarks were just created). Returns the count removed. */
+    size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
+                           Scratch& scratch) const;
     Association associate(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
                           const Matrix3* poseCov, const Measurement& m, bool checkVisibility) const;
     bool accepted(double logLik, double mahalanobis2) const;
@@ -217,16 +252,18 @@ private:
     void recoverFromUnderflow(const std::vector<double>& logWBefore);
     void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                         const std::vector<Measurement>& measurements,
-                        mrpt::random::CRandomGenerator& rng, Scratch& scratch);
-    void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m);
+                        const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
+                        Scratch& scratch);
+    void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m, Scratch& scratch);
     /** EKF update of landmark `index` of `p` with m, predicted from pose x. */
-    void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
-                          const Measurement& m);
+    void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x, const Measurement& m,
+                          Scratch& scratch);
 
     mrpt::random::CRandomGenerator m_rng{1};
     size_t m_steps = 0;
     size_t m_invalidMeasurements = 0;
     size_t m_underflowSteps = 0;
+    size_t m_prunedLandmarks = 0;
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

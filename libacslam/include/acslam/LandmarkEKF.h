@@ -18,6 +18,7 @@ struct Landmark
     Vector2 mean = Vector2::Zero();  //!< position [m]
     Matrix2 cov = Matrix2::Zero();   //!< covariance [m^2]
     int32_t id = -1;                 //!< observation ID when associations are known, else -1
+    float existence = 0;  //!< existence log-odds score (FastSlamPdf::TOptions::landmark_existence)
 };
 
 /** A particle's landmark map. */

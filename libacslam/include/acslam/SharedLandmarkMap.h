@@ -78,6 +78,10 @@ public:
         afterWrite(i, mean, tier, lm);
     }
 
+    /** Removes landmark i by moving the last landmark into its place (so the last index
+     * changes to i; the others keep theirs). */
+    void eraseByMovingLast(size_t i);
+
     /** The landmarks as a plain vector (e.g. for SlamResult::landmarks). */
     std::vector<Landmark> toVector() const;
     /** Implicit conversion to a plain vector, so that `std::vector<Landmark> v = map;` keeps

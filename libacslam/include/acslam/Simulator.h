@@ -93,6 +93,10 @@ struct SimulatorOptions : public mrpt::config::CLoadableOptions
     double detection_probability = 1.0;
     bool occlusion_by_walls = true;  //!< a wall between sensor and pole hides it
     bool hide_landmark_ids = false;  //!< write landmarkID = -1 (true IDs otherwise)
+    /** False detections per scan (Poisson mean), uniform over the area of the field of view
+     * between min_range and max_range, with landmarkID = -1, appended after the true ones.
+     * They come from a random stream of their own: with clutter, every other draw stays. */
+    double clutter_rate = 0;
 
     // Laser scanner (a CObservation2DRangeScan in the same frame).
     bool laser = true;
@@ -128,6 +132,19 @@ public:
     mrpt::obs::CObservationBearingRange::Ptr observeLandmarks(
         const TPose2D& x, mrpt::random::CRandomGenerator& rng) const;
 
+    /** Appends clutter_rate false detections (on average) to `obs`. */
+    void addClutter(mrpt::obs::CObservationBearingRange& obs,
+                    mrpt::random::CRandomGenerator& rng) const;
+    /** The random stream of the clutter (seeded from random_seed). */
+    mrpt::random::CRandomGenerator clutterRandom() const;
+    /** Seconds between steps. */
+    double stepPeriod() const;
+    /** One step at true pose `pose` and time `time` [s]: odometry from `previous` (none:
+     * the first step), the landmark observation with clutter, and the laser scan. `rng` draws
+     * the noise, `clutterRng` the clutter; run() is simulateStep() along truePath(). */
+    DatasetStep simulateStep(const TPose2D* previous, const TPose2D& pose, double time,
+                             mrpt::random::CRandomGenerator& rng,
+                             mrpt::random::CRandomGenerator& clutterRng) const;
     /** The laser scan at true pose x. */
     mrpt::obs::CObservation2DRangeScan::Ptr scanLaser(const TPose2D& x,
                                                       mrpt::random::CRandomGenerator& rng) const;
@@ -140,6 +157,11 @@ private:
     std::vector<Vector2> m_landmarks;
     std::vector<Segment> m_walls;
 };
+
+/** [Simulator] of `ini`, relative paths against `iniDir`. Throws std::invalid_argument naming
+ * the key on an unknown or out-of-range key, or when the section is missing. */
+SimulatorOptions loadSimulatorOptions(const mrpt::config::CConfigFileBase& ini,
+                                      const std::string& iniDir);
 
 /** Runs [Simulator] of `ini` (seed overridden when given) and writes PREFIX.rawlog, the
  * ground-truth files and PREFIX.ini (the options and seed used). Returns the dataset. */
