@@ -15,6 +15,7 @@ add_library(acslam
   src/MrptBaselines.cpp
   src/SlamRun.cpp
   src/Compare.cpp
+  src/Soak.cpp
   src/Figures.cpp
   src/SlamApp.cpp
 )

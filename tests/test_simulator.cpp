@@ -7,6 +7,7 @@
 #include <acslam/RawlogReader.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamRun.h>
+#include <acslam/Soak.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CRawlog.h>
@@ -308,4 +309,31 @@ TEST_CASE(
     CHECK(maxPerScan >= 4);                      // a Poisson count, not a constant
     // Uniform in area: E[r^2] = (min^2 + max^2) / 2.
     CHECK(sumRange2 / clutter == Approx((0.01 + 64) / 2).epsilon(0.08));
+}
+
+TEST_CASE("soak: reports at the given period, the map stays bounded, an open path is an error",
+          "[simulator][soak]")
+{
+    const std::string sim =
+        "[Simulator]\nlandmark_boxes = -2 -7 36 7 60\ncommands = forward 1 x10, turn 30 x6, "
+        "forward 1 x10, turn 30 x6\nlaser = false\nclutter_rate = 2\nhide_landmark_ids = true\n";
+    const std::string filter =
+        "[PF_options]\nadaptiveSampleSize = true\n[FastSLAM]\nlandmark_existence = true\n";
+    std::vector<SoakReport> reports;
+    runSoak(mrpt::config::CConfigFileMemory(sim + filter), ".", 1000, 250, 3u,
+            [&](const SoakReport& r) { reports.push_back(r); });
+    REQUIRE(reports.size() == 4);
+    for (size_t i = 0; i < reports.size(); i++)
+    {
+        CHECK(reports[i].step == 250 * (i + 1));
+        CHECK(reports[i].resident_mib > 0);
+        CHECK(reports[i].landmarks < 200);  // 60 poles; 2000 clutter detections, pruned
+        CHECK((reports[i].particles >= 10 && reports[i].particles <= 20));
+    }
+    CHECK(reports.back().pruned > 1000);
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(
+        runSoak(mrpt::config::CConfigFileMemory("[Simulator]\ncommands = forward 1 x10\n" + filter),
+                ".", 100, 10, std::nullopt, [](const SoakReport&) {}),
+        Contains("must end where it starts (it ends 10.000000 m away)"));
 }

@@ -7,6 +7,7 @@
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
 #include <acslam/SlamRun.h>
+#include <acslam/Soak.h>
 #include <mrpt/3rdparty/tclap/CmdLine.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CObservationBearingRange.h>
@@ -208,6 +209,49 @@ size_t measurementsIn(const Dataset& d)
     return n;
 }
 
+std::function<void(std::ostream&)> parseSoak(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli soak: a long simulated run that keeps nothing, printing memory",
+                       ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini(
+        "", "ini", "INI with [Simulator] (a closed path) and the filter's sections", true, "",
+        "FILE", cmd);
+    TCLAP::ValueArg<size_t> steps("", "steps", "steps to run (default 1000000)", false, 1000000,
+                                  "N", cmd);
+    TCLAP::ValueArg<size_t> every("", "report-every", "steps between reports (default 100000)",
+                                  false, 100000, "N", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "seed of the simulation and the filter", false,
+                                      "", "N", cmd);
+    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    const IniFile f = loadIni(ini.getValue());
+    const auto s = parseSeed(seed);
+    return [text = f.content.getContent(), dir = f.dir, s, n = steps.getValue(),
+            k = every.getValue()](std::ostream& o)
+    {
+        const mrpt::config::CConfigFileMemory content(text);
+        o << "step,resident_mib,landmarks,particles,pruned,invalid,underflow_steps,"
+             "window_rmse_m,window_cpu_s\n";
+        double first = 0, worst = 0;
+        runSoak(content, dir, n, k, s,
+                [&](const SoakReport& r)
+                {
+                    char line[256];
+                    std::snprintf(line, sizeof(line), "%zu,%.1f,%zu,%zu,%zu,%zu,%zu,%.3f,%.2f\n",
+                                  r.step, r.resident_mib, r.landmarks, r.particles, r.pruned,
+                                  r.invalid, r.underflow_steps, r.window_rmse_m, r.window_cpu_s);
+                    o << line << std::flush;
+                    if (first == 0) first = r.resident_mib;
+                    worst = std::max(worst, r.resident_mib);
+                });
+        char line[160];
+        std::snprintf(line, sizeof(line),
+                      "resident memory: %.1f MiB at the first report, at most %.1f MiB after it "
+                      "(%+.1f %%)\n",
+                      first, worst, 100 * (worst - first) / first);
+        o << line;
+    };
+}
+
 std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli simulate: write a simulated rawlog and its ground truth", ' ',
@@ -401,6 +445,8 @@ std::string SlamApp::usage()
            "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
            "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
            "      The tables and figures of several compare shards together.\n"
+           "  acslam-cli soak --ini FILE [--steps N] [--report-every N] [--seed N]\n"
+           "      A long simulated run that keeps nothing; prints memory and map size (CSV).\n"
            "  acslam-cli COMMAND --help\n"
            "      Options of one command.\n";
 }
@@ -419,6 +465,8 @@ void SlamApp::initialize(int argc, const char* const* argv)
         m_job = parseImport(argc, argv);
     else if (command == "compare")
         m_job = parseCompare(argc, argv);
+    else if (command == "soak")
+        m_job = parseSoak(argc, argv);
     else if (command == "merge")
         m_job = parseMerge(argc, argv);
     else

@@ -50,5 +50,7 @@ double positionNees(const Vector2& estimate, const Vector2& truth, const Matrix2
 
 /** Peak resident memory of this process so far [MiB] (getrusage ru_maxrss). */
 double peakMemoryMiB();
+/** Resident memory of this process now [MiB] (Linux /proc/self/statm; NaN elsewhere). */
+double residentMemoryMiB();
 
 }  // namespace acslam
