@@ -75,7 +75,8 @@ TEST_CASE("every ini/ file loads", "[options]")
         mrpt::config::CConfigFile ini(e.path().string());
         if (ini.sectionExists("Compare")) continue;  // comparison INIs: test_compare.cpp
         const SlamConfig c = SlamConfig::fromIni(ini, e.path().parent_path().string());
-        CHECK(!c.run.rawlog.empty());
+        if (e.path().filename() != "soak.ini")  // the soak simulates its input
+            CHECK(!c.run.rawlog.empty());
         n++;
     }
     CHECK(n >= 4);
