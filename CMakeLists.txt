@@ -6,13 +6,34 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(ACSLAM_BUILD_APPS "Build apps/acslam-cli" ON)
-option(ACSLAM_BUILD_TESTS "Build the Catch2 unit tests" ON)
-option(ACSLAM_BUILD_BENCH "Build the benchmark" ON)
+option(ACSLAM_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; ASan + UBSan)" OFF)
+# A fuzzing build is the library and its fuzzers only, unless asked for more.
+if(ACSLAM_FUZZ)
+  set(_acslam_default_targets OFF)
+else()
+  set(_acslam_default_targets ON)
+endif()
+option(ACSLAM_BUILD_APPS "Build apps/acslam-cli" ${_acslam_default_targets})
+option(ACSLAM_BUILD_TESTS "Build the Catch2 unit tests" ${_acslam_default_targets})
+option(ACSLAM_BUILD_BENCH "Build the benchmark" ${_acslam_default_targets})
 option(ACSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(ACSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ACSLAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ACSLAM_FUZZ=ON needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "apt-get install clang libclang-rt-14-dev, then configure a fresh build "
+                        "directory with CXX=clang++ (or run scripts/fuzz.sh)")
+  endif()
+  # Coverage instrumentation for libFuzzer in everything compiled here (libacslam too); each
+  # fuzzer links libFuzzer's main (tests/fuzz/CMakeLists.txt). -O1 comes last, so it wins over
+  # the build type's level; scripts/fuzz.sh builds type Debug, so assert() and Eigen's checks
+  # stay on, and _GLIBCXX_ASSERTIONS checks container indices that ASan cannot see.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1 -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -31,4 +52,7 @@ endif()
 if(ACSLAM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ACSLAM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

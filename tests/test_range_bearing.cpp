@@ -166,3 +166,17 @@ TEST_CASE("checkMeasurement rejects each kind of invalid measurement")
     CHECK(toString(MeasurementFault::BeyondMaxRange) ==
           std::string("range beyond the sensor's maximum"));
 }
+
+TEST_CASE("gaussianLogLik2 of a covariance that is not positive definite is impossible, not NaN")
+{
+    Matrix2 S;
+    S << 1, 2, 2, 1;  // det -3
+    GaussianLogLik ll = gaussianLogLik2({0.1, 0.1}, S);
+    CHECK(ll.logLik == -std::numeric_limits<double>::infinity());
+    CHECK(ll.mahalanobis2 == std::numeric_limits<double>::infinity());
+    S << 1e76, 1e76, 1e76, 1e76;  // singular by rounding
+    CHECK(gaussianLogLik2({1, 0}, S).logLik == -std::numeric_limits<double>::infinity());
+    S << 1, 0, 0, 1;
+    CHECK(gaussianLogLik2({std::nan(""), 0}, S).logLik == -std::numeric_limits<double>::infinity());
+    CHECK(gaussianLogLik2({0, 0}, S).logLik == Approx(-std::log(2 * M_PI)));
+}

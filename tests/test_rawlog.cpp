@@ -213,3 +213,37 @@ TEST_CASE("Invalid measurements are removed from a rawlog and counted")
     CHECK(kept->sensedData[1].range == 10.04f);
     CHECK(kept->sensedData[2].yaw == -1.575f);
 }
+
+TEST_CASE("corrupt rawlogs found by fuzzing are errors naming the entry, never crashes",
+          "[rawlog][bad-input]")
+{
+    // Each crashed MRPT 2.5.8's deserializer, exhausted memory or loaded an invalid bool or enum
+    // before the reader deserialized in a child process and checked the raw bytes.
+    struct Case
+    {
+        const char* file;
+        const char* message;
+    };
+    std::vector<Case> cases = {
+        {"null-pose-change.rawlog",
+         "null-pose-change.rawlog: entry 1: corrupt entry: MRPT's deserializer crashed"},
+        {"huge-matrix.rawlog",
+         "huge-matrix.rawlog: entry 1: corrupt entry: MRPT's deserializer crashed"},
+        {"corrupt-bool.rawlog",
+         "entry 3: bearing-range observation with a corrupt validCovariances"},
+        {"corrupt-enum.rawlog",
+         "entry 2: odometry action with an unknown motion model (1936674883)"},
+        {"abstract-class.rawlog", "entry 3: empty entry (a null or abstract object)"}};
+#if !defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer reserves terabytes of address space: no limit for the child there.
+    cases.push_back({"huge-action-count.rawlog",
+                     "entry 3: corrupt entry: deserializing it needs more memory than the file"});
+#endif
+    for (const Case& c : cases)
+    {
+        INFO(c.file);
+        const std::string e =
+            errorOf(std::string(ACSLAM_SOURCE_DIR) + "/tests/data/corrupt/" + c.file);
+        CHECK(contains(e, c.message));
+    }
+}

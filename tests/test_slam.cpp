@@ -420,3 +420,41 @@ TEST_CASE("landmark existence prunes a landmark seen once, keeps those seen agai
         CHECK(pdf.bestParticle().landmarks.empty());
     }
 }
+
+TEST_CASE("an absurd but finite odometry increment never makes a particle pose non-finite",
+          "[slam][bad-input]")
+{
+    // Found by fuzzing: FastSLAM 2.0's innovation covariance lost positive definiteness by
+    // rounding under a 1e30 m increment and the log of a negative determinant became a NaN pose.
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        FastSlamPdf pdf(5);
+        pdf.options.algorithm = a;
+        pdf.options.std_range = 1, pdf.options.std_bearing = 0.17, pdf.options.max_range = 50;
+        pdf.options.field_of_view = 2 * M_PI;
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        for (int k = 0; k < 3; k++)
+        {
+            const auto move = k == 2 ? odometry(-3.14, -1e30, -2.56) : odometry(1, 0, 0.1);
+            const auto sf = measurementFrame({{20.0f, 0.5f, -1}, {5.0f, -1.0f, -1}});
+            try
+            {
+                pf.executeOn(pdf, k ? move.get() : nullptr, sf.get());
+            }
+            catch (const std::exception&)
+            {
+                continue;  // a clear error is fine too
+            }
+            for (const auto& p : pdf.m_particles)
+            {
+                INFO("step " << k << " pose " << p.d.pose.x << " " << p.d.pose.y << " "
+                             << p.d.pose.phi);
+                CHECK((std::isfinite(p.d.pose.x) && std::isfinite(p.d.pose.y) &&
+                       std::isfinite(p.d.pose.phi)));
+            }
+        }
+    }
+}

@@ -382,6 +382,7 @@ TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rn
     Vector3 n;
     for (int i = 0; i < 3; i++) n[i] = rng.drawGaussian1D_normalized();
     const Vector3 d = llt.matrixL() * n;
+    if (!d.allFinite()) return g.mean;  // overflow of an absurd covariance
     return {g.mean.x + d[0], g.mean.y + d[1], wrapAngle(g.mean.phi + d[2])};
 }
 }  // namespace

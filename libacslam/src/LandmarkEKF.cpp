@@ -44,8 +44,9 @@ void correctPose(PoseGaussian& pose, const RangeBearingPrediction& pred, const M
     const Matrix32 PHt = pose.cov * pred.H_x.transpose();
     const Eigen::Matrix<double, 3, 2> K = PHt * (pred.H_x * PHt + Q).inverse();
     const Vector3 dx = K * innovation(z, pred.z);
-    pose.mean = {pose.mean.x + dx[0], pose.mean.y + dx[1], wrapAngle(pose.mean.phi + dx[2])};
     const Matrix3 P = pose.cov - K * PHt.transpose();
+    if (!dx.allFinite() || !P.allFinite()) return;  // overflow (absurd covariances): no update
+    pose.mean = {pose.mean.x + dx[0], pose.mean.y + dx[1], wrapAngle(pose.mean.phi + dx[2])};
     pose.cov = 0.5 * (P + P.transpose());
 }
 

@@ -12,8 +12,17 @@
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/system/filesystem.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 
@@ -48,11 +57,52 @@ struct EntryError
     }
 };
 
+/** The raw bytes of a deserialized field, so that a corrupt bool or enum can be checked
+ * without loading an invalid value (undefined behaviour). */
+template <class T>
+int64_t rawValue(const T& field)
+{
+    static_assert(sizeof(T) <= sizeof(int64_t));
+    if constexpr (sizeof(T) == 1)
+    {
+        uint8_t v = 0;
+        std::memcpy(&v, &field, 1);
+        return v;
+    }
+    else
+    {
+        int32_t v = 0;
+        static_assert(sizeof(T) == sizeof(int32_t));
+        std::memcpy(&v, &field, sizeof v);
+        return v;
+    }
+}
+
+/** removeInvalidMeasurements(), its errors naming the entry. */
+size_t strip(CObservationBearingRange& obs, const EntryError& fail)
+{
+    try
+    {
+        return removeInvalidMeasurements(obs);
+    }
+    catch (const std::exception& e)
+    {
+        fail(e.what());
+    }
+}
+
 /** Validates the odometry of an action; false if it has none. */
 bool checkAction(const CActionCollection& acts, const EntryError& fail)
 {
     const auto odo = acts.getActionByClass<CActionRobotMovement2D>();
     if (!odo) return false;
+    const int64_t model = rawValue(odo->motionModelConfiguration.modelSelection);
+    if (model != CActionRobotMovement2D::mmGaussian && model != CActionRobotMovement2D::mmThrun)
+        fail("odometry action with an unknown motion model (" + std::to_string(model) + ")");
+    const int64_t method = rawValue(odo->estimationMethod);
+    if (method != CActionRobotMovement2D::emOdometry &&
+        method != CActionRobotMovement2D::emScan2DMatching)
+        fail("odometry action with an unknown estimation method (" + std::to_string(method) + ")");
     if (!odo->poseChange) fail("odometry action without a pose change");
     const auto m = odo->poseChange->getMeanVal();
     const auto& r = odo->rawOdometryIncrementReading;
@@ -60,6 +110,93 @@ bool checkAction(const CActionCollection& acts, const EntryError& fail)
         !std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.phi()))
         fail("odometry increment is not finite");
     return true;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+/** MRPT 2.5.8's deserializers trust the file: fuzzing found a null dereference in
+ * CActionRobotMovement2D (a pose change of the wrong class), a null write in CMatrixD (an
+ * absurd size whose allocation fails) and a CActionCollection that claims billions of actions
+ * and fills all memory. So every object is first deserialized in a child process whose address
+ * space is limited (except under AddressSanitizer, which reserves terabytes); a crash or the
+ * limit there becomes an error naming the entry, and the parent reads only files that passed. A
+ * failure of fork() skips the check. */
+void probeInChild(const std::string& path)
+{
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    const pid_t pid = fork();
+    if (pid < 0)
+    {
+        close(fds[0]), close(fds[1]);
+        return;
+    }
+    if (pid == 0)
+    {
+        close(fds[0]);
+        if (!kAddressSanitizer)
+        {
+            std::error_code ec;
+            const auto size = std::filesystem::file_size(path, ec);
+            size_t pages = 0;
+            std::ifstream("/proc/self/statm") >> pages;
+            const rlim_t limit = static_cast<rlim_t>(pages) * sysconf(_SC_PAGESIZE) +
+                                 (rlim_t(2) << 30) + 64 * static_cast<rlim_t>(ec ? 0 : size);
+            const rlimit r{limit, limit};
+            setrlimit(RLIMIT_AS, &r);
+        }
+        uint64_t done = 0;
+        int status = 0;
+        try
+        {
+            mrpt::io::CFileGZInputStream file(path);
+            auto in = mrpt::serialization::archiveFrom(file);
+            for (;; done++)
+            {
+                in.ReadObject();
+                if (write(fds[1], &done, sizeof done) != sizeof done) break;
+            }
+        }
+        catch (const std::bad_alloc&)
+        {
+            status = 3;
+        }
+        catch (...)
+        {  // EOF, truncation, corruption: the parent's own read reports it
+        }
+        close(fds[1]);
+        _exit(status);
+    }
+    close(fds[1]);
+    uint64_t last = 0, v = 0;
+    bool any = false;
+    ssize_t n;
+    while ((n = read(fds[0], &v, sizeof v)) == sizeof v) last = v, any = true;
+    close(fds[0]);
+    int wstatus = 0;
+    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR)
+    {
+    }
+    const size_t entry = any ? last + 1 : 0;  // the one being read when it stopped
+    const EntryError fail{path, entry};
+    if (WIFSIGNALED(wstatus))
+        fail("corrupt entry: MRPT's deserializer crashed on it (signal " +
+             std::to_string(WTERMSIG(wstatus)) + ")");
+    if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 3)
+        fail("corrupt entry: deserializing it needs more memory than the file can justify");
+    if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) != 0)
+        fail("corrupt entry: MRPT's deserializer failed on it (exit status " +
+             std::to_string(WEXITSTATUS(wstatus)) + ")");
 }
 
 /** The bearing-range observation of a frame, for its timestamp; null if none. */
@@ -71,6 +208,8 @@ CObservationBearingRange::Ptr bearingRangeOf(const CSensoryFrame& sf)
 
 size_t removeInvalidMeasurements(CObservationBearingRange& obs)
 {
+    if (rawValue(obs.validCovariances) > 1)  // a corrupt byte: not a bool
+        throw std::invalid_argument("bearing-range observation with a corrupt validCovariances");
     SensorLimits limits;
     limits.maxRange = obs.maxSensorDistance;
     limits.halfFov = 0.5 * obs.fieldOfView_yaw;
@@ -100,6 +239,7 @@ Rawlog readRawlog(const std::string& path)
     if (!mrpt::system::fileExists(path)) throw std::runtime_error(path + ": no such file");
     mrpt::io::CFileGZInputStream file;
     if (!file.open(path)) throw std::runtime_error(path + ": cannot open");
+    probeInChild(path);
     auto in = mrpt::serialization::archiveFrom(file);
 
     Rawlog log;
@@ -139,6 +279,7 @@ Rawlog readRawlog(const std::string& path)
                             : "corrupt or truncated entry");
         }
         log.entries++;
+        if (!obj) fail("empty entry (a null or abstract object)");
         if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj))
         {
             setLayout(pendingAction || sawOdometry ? RawlogLayout::ActionFirst
@@ -148,7 +289,7 @@ Rawlog readRawlog(const std::string& path)
             for (const auto& o : *sf)
                 if (auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o))
                 {
-                    log.invalid_measurements += removeInvalidMeasurements(*br);
+                    log.invalid_measurements += strip(*br, fail);
                     n += br->sensedData.size();
                 }
             Step step;
@@ -196,7 +337,7 @@ Rawlog readRawlog(const std::string& path)
                 step.action->insert(*move);
             }
             if (lastOdometry) odometryAtLastStep = lastOdometry;
-            log.invalid_measurements += removeInvalidMeasurements(*br);
+            log.invalid_measurements += strip(*br, fail);
             log.measurements += br->sensedData.size();
             step.frame = pendingFrame;
             step.timestamp = br->timestamp;

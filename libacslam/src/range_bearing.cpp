@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace acslam
 {
@@ -89,6 +90,9 @@ GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S)
     const double a = (S(1, 1) * nu[0] - S(0, 1) * nu[1]) / det;
     const double b = (-S(1, 0) * nu[0] + S(0, 0) * nu[1]) / det;
     const double d2 = nu[0] * a + nu[1] * b;
+    // Not positive definite (e.g. rounding of a huge covariance) or not finite: impossible.
+    if (!(det > 0) || !(S(0, 0) > 0) || !(d2 >= 0) || !std::isfinite(det) || !std::isfinite(d2))
+        return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     return {-0.5 * d2 - std::log(2 * M_PI) - 0.5 * std::log(det), d2};
 }
 

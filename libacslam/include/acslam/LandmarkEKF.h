@@ -48,7 +48,7 @@ struct PoseGaussian
 /** Corrects a pose Gaussian with one measurement of a known landmark (eq. 5):
  * Sigma' = [H_x^T Q^-1 H_x + Sigma^-1]^-1, mu' = mu + Sigma' H_x^T Q^-1 (z - z_hat), where
  * Q = H_m P H_m^T + R is the innovation covariance without the pose term and `pred` is
- * predicted at pose.mean. */
+ * predicted at pose.mean. Leaves `pose` as it is if the update overflows (absurd covariances). */
 void correctPose(PoseGaussian& pose, const RangeBearingPrediction& pred, const Matrix2& Q,
                  const Vector2& z);
 

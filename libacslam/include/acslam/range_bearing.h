@@ -66,7 +66,8 @@ inline Vector2 innovation(const Vector2& z, const Vector2& zHat)
     return {z[0] - zHat[0], wrapAngle(z[1] - zHat[1])};
 }
 
-/** log N(nu; 0, S) for a 2-vector, and its squared Mahalanobis distance. */
+/** log N(nu; 0, S) for a 2-vector, and its squared Mahalanobis distance; (-inf, +inf) when S is
+ * not positive definite or the result would not be finite. */
 struct GaussianLogLik
 {
     double logLik;        //!< [nats] for (m, rad) measurements
