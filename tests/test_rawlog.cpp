@@ -225,10 +225,11 @@ TEST_CASE("corrupt rawlogs found by fuzzing are errors naming the entry, never c
         const char* message;
     };
     std::vector<Case> cases = {
+        // "crashed on it (signal 11)"; under AddressSanitizer the child reports and exits:
+        // "failed on it (exit status 1)".
         {"null-pose-change.rawlog",
-         "null-pose-change.rawlog: entry 1: corrupt entry: MRPT's deserializer crashed"},
-        {"huge-matrix.rawlog",
-         "huge-matrix.rawlog: entry 1: corrupt entry: MRPT's deserializer crashed"},
+         "null-pose-change.rawlog: entry 1: corrupt entry: MRPT's deserializer "},
+        {"huge-matrix.rawlog", "huge-matrix.rawlog: entry 1: corrupt entry: MRPT's deserializer "},
         {"corrupt-bool.rawlog",
          "entry 3: bearing-range observation with a corrupt validCovariances"},
         {"corrupt-enum.rawlog",
