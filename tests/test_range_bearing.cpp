@@ -167,7 +167,7 @@ TEST_CASE("checkMeasurement rejects each kind of invalid measurement")
           std::string("range beyond the sensor's maximum"));
 }
 
-TEST_CASE("gaussianLogLik2 of a covariance that is not positive definite is impossible, not NaN")
+TEST_CASE("gaussianLogLik2 of a covariance that is not positive definite is impossible and not NaN")
 {
     Matrix2 S;
     S << 1, 2, 2, 1;  // det -3

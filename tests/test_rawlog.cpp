@@ -214,7 +214,7 @@ TEST_CASE("Invalid measurements are removed from a rawlog and counted")
     CHECK(kept->sensedData[2].yaw == -1.575f);
 }
 
-TEST_CASE("corrupt rawlogs found by fuzzing are errors naming the entry, never crashes",
+TEST_CASE("corrupt rawlogs found by fuzzing are errors naming the entry and never crashes",
           "[rawlog][bad-input]")
 {
     // Each crashed MRPT 2.5.8's deserializer, exhausted memory or loaded an invalid bool or enum
@@ -234,7 +234,8 @@ TEST_CASE("corrupt rawlogs found by fuzzing are errors naming the entry, never c
          "entry 3: bearing-range observation with a corrupt validCovariances"},
         {"corrupt-enum.rawlog",
          "entry 2: odometry action with an unknown motion model (1936674883)"},
-        {"abstract-class.rawlog", "entry 3: empty entry (a null or abstract object)"}};
+        {"abstract-class.rawlog", "entry 3: empty entry (a null or abstract object)"},
+        {"null-observation.rawlog", "entry 2: sensory frame with an empty (null) observation"}};
 #if !defined(__SANITIZE_ADDRESS__)
     // AddressSanitizer reserves terabytes of address space: no limit for the child there.
     cases.push_back({"huge-action-count.rawlog",

@@ -267,7 +267,7 @@ TEST_CASE("every ini/ file with a [Simulator] section loads", "[simulator]")
 }
 
 TEST_CASE(
-    "clutter: Poisson count per scan, uniform in the field of view, true detections unchanged",
+    "clutter: Poisson count per scan uniform in the field of view with true detections unchanged",
     "[simulator]")
 {
     const std::string world =
@@ -311,7 +311,7 @@ TEST_CASE(
     CHECK(sumRange2 / clutter == Approx((0.01 + 64) / 2).epsilon(0.08));
 }
 
-TEST_CASE("soak: reports at the given period, the map stays bounded, an open path is an error",
+TEST_CASE("soak: reports at the given period with a bounded map and an open path is an error",
           "[simulator][soak]")
 {
     const std::string sim =

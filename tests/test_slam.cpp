@@ -388,7 +388,7 @@ TEST_CASE("a step where every particle's likelihood underflows recovers and is c
     }
 }
 
-TEST_CASE("landmark existence prunes a landmark seen once, keeps those seen again", "[slam]")
+TEST_CASE("landmark existence prunes a landmark seen once and keeps those seen again", "[slam]")
 {
     for (const Algorithm a :
          {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})

@@ -94,6 +94,8 @@ size_t strip(CObservationBearingRange& obs, const EntryError& fail)
 /** Validates the odometry of an action; false if it has none. */
 bool checkAction(const CActionCollection& acts, const EntryError& fail)
 {
+    for (const auto& a : acts)
+        if (!a.get()) fail("action collection with an empty (null) action");
     const auto odo = acts.getActionByClass<CActionRobotMovement2D>();
     if (!odo) return false;
     const int64_t model = rawValue(odo->motionModelConfiguration.modelSelection);
@@ -282,6 +284,8 @@ Rawlog readRawlog(const std::string& path)
         if (!obj) fail("empty entry (a null or abstract object)");
         if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj))
         {
+            for (const auto& o : *sf)
+                if (!o) fail("sensory frame with an empty (null) observation");
             setLayout(pendingAction || sawOdometry ? RawlogLayout::ActionFirst
                                                    : RawlogLayout::SensoryFrameFirst,
                       fail);
