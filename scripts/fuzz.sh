@@ -12,14 +12,8 @@ cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
 TARGETS="fuzz_rawlog fuzz_ini fuzz_filter_step"
 
-PKGS="cmake ninja-build g++ clang libclang-rt-14-dev libmrpt-dev libeigen3-dev libopencv-dev"
-missing=""
-for p in $PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-if [ -n "$missing" ]; then
-  echo "installing:$missing"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
-fi
+bash scripts/install-packages.sh cmake ninja-build g++ clang libclang-rt-14-dev libmrpt-dev \
+    libeigen3-dev libopencv-dev
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug \
     -DACSLAM_FUZZ=ON >/dev/null

@@ -142,7 +142,9 @@ struct RunInputs
 /** Loads the configured rawlog, ground truth and true landmarks. Throws naming the file. */
 RunInputs loadRunInputs(const SlamConfig& config);
 
-/** A simulated dataset as run inputs, without files (truth: its true path and landmarks). */
+/** A simulated dataset as run inputs, without files (truth: its true path and landmarks).
+ * Invalid measurements are removed from the dataset's (shared) observations and counted, as
+ * readRawlog() does. */
 RunInputs runInputsOf(const Dataset& dataset, const std::string& name);
 
 /** Runs the configured method over loaded inputs and evaluates it against their truth. */
