@@ -305,6 +305,18 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
 }
 
 /** The filter over every step: estimates, particle counts, CPU time and the final map. */
+}  // namespace
+
+ConfiguredFilter::ConfiguredFilter(const SlamConfig& config) : pdf(config.pf.sampleSize)
+{
+    pdf.options = config.slam;
+    pdf.setSeed(config.run.random_seed);
+    pf.m_options = config.pf;
+    pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+}
+
+namespace
+{
 SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
 {
     if (config.run.method != Method::FastSLAM) return runBaseline(config, rawlog);
@@ -313,12 +325,9 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     r.layout = toString(rawlog.layout);
     r.odometryPath = odometryPath(rawlog);
 
-    FastSlamPdf pdf(config.pf.sampleSize);
-    pdf.options = config.slam;
-    pdf.setSeed(config.run.random_seed);
-    CParticleFilter pf;
-    pf.m_options = config.pf;
-    pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+    ConfiguredFilter filter(config);
+    FastSlamPdf& pdf = filter.pdf;
+    CParticleFilter& pf = filter.pf;
 
     double sumParticles = 0;
     r.min_particles = std::numeric_limits<size_t>::max();

@@ -33,12 +33,8 @@ void runSoak(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir
             std::to_string(std::hypot(gap.x, gap.y)) + " m away)");
     const size_t period = path.size() - 1;
 
-    FastSlamPdf pdf(config.pf.sampleSize);
-    pdf.options = config.slam;
-    pdf.setSeed(config.run.random_seed);
-    mrpt::bayes::CParticleFilter pf;
-    pf.m_options = config.pf;
-    pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+    ConfiguredFilter filter(config);
+    FastSlamPdf& pdf = filter.pdf;
 
     mrpt::random::CRandomGenerator rng(so.random_seed);
     mrpt::random::CRandomGenerator clutterRng = sim.clutterRandom();
@@ -51,7 +47,7 @@ void runSoak(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir
         const DatasetStep step = sim.simulateStep(
             previous, truth, so.start_time + k * sim.stepPeriod(), rng, clutterRng);
         const double t0 = detail::threadCpuSeconds();
-        pf.executeOn(pdf, k > 0 ? step.action.get() : nullptr, step.frame.get());
+        filter.pf.executeOn(pdf, k > 0 ? step.action.get() : nullptr, step.frame.get());
         cpu += detail::threadCpuSeconds() - t0;
         const TPose2D est = pdf.bestParticle().pose;
         sumSq += std::pow(est.x - truth.x, 2) + std::pow(est.y - truth.y, 2);

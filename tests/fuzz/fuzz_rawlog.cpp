@@ -80,19 +80,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     {
         return 0;  // a clear error is the right outcome for bad input
     }
-    const acslam::SlamConfig cfg = configFor(size);
-    acslam::FastSlamPdf pdf(cfg.pf.sampleSize);
-    pdf.options = cfg.slam;
-    pdf.setSeed(1);
-    mrpt::bayes::CParticleFilter pf;
-    pf.m_options = cfg.pf;
-    pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+    acslam::ConfiguredFilter filter(configFor(size));  // random_seed 1
     try
     {
         for (size_t k = 0; k < rawlog.steps.size() && k < kMaxSteps; k++)
         {
             const acslam::Step& s = rawlog.steps[k];
-            acslam::fuzz::step(pf, pdf, s.action.get(), s.frame.get(), k);
+            acslam::fuzz::step(filter.pf, filter.pdf, s.action.get(), s.frame.get(), k);
         }
     }
     catch (const std::exception&)

@@ -125,6 +125,16 @@ struct SlamResult
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
 };
 
+/** acslam's filter as `config` sets it up: the PDF with [PF_options] sampleSize particles,
+ * the [FastSLAM] options and [SLAM_App] random_seed, and MRPT's particle filter that runs it
+ * with the [PF_options] (logging errors only). */
+struct ConfiguredFilter
+{
+    explicit ConfiguredFilter(const SlamConfig& config);
+    FastSlamPdf pdf;
+    mrpt::bayes::CParticleFilter pf;
+};
+
 /** What a run reads, loaded once (a comparison runs many seeds on it). */
 struct RunInputs
 {
