@@ -216,23 +216,19 @@ size_t removeInvalidMeasurements(CObservationBearingRange& obs)
     limits.maxRange = obs.maxSensorDistance;
     limits.halfFov = 0.5 * obs.fieldOfView_yaw;
     if (!(limits.halfFov > 0)) limits.halfFov = M_PI;  // not set: no limit
+    limits.stdRange = obs.sensor_std_range, limits.stdBearing = obs.sensor_std_yaw;
+    const auto invalid = [&](const CObservationBearingRange::TMeasurement& d)
+    {
+        if (obs.validCovariances)  // the measurement's own noise
+        {
+            limits.stdRange = std::sqrt(std::abs(d.covariance(0, 0)));
+            limits.stdBearing = std::sqrt(std::abs(d.covariance(1, 1)));
+        }
+        return checkMeasurement(d.range, d.yaw, limits) != MeasurementFault::None;
+    };
     auto& data = obs.sensedData;
     const size_t before = data.size();
-    data.erase(std::remove_if(data.begin(), data.end(),
-                              [&](const CObservationBearingRange::TMeasurement& d)
-                              {
-                                  SensorLimits l = limits;
-                                  l.stdRange = obs.sensor_std_range;
-                                  l.stdBearing = obs.sensor_std_yaw;
-                                  if (obs.validCovariances)
-                                  {
-                                      l.stdRange = std::sqrt(std::abs(d.covariance(0, 0)));
-                                      l.stdBearing = std::sqrt(std::abs(d.covariance(1, 1)));
-                                  }
-                                  return checkMeasurement(d.range, d.yaw, l) !=
-                                         MeasurementFault::None;
-                              }),
-               data.end());
+    data.erase(std::remove_if(data.begin(), data.end(), invalid), data.end());
     return before - data.size();
 }
 
