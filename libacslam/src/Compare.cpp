@@ -385,16 +385,10 @@ CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
         std::istringstream items(set);
         for (std::string item; std::getline(items, item, ',');)
         {
-            std::istringstream ss(item);
-            std::string target, value;
-            ss >> target >> value;
-            std::string extra;
-            if (ss >> extra) value.clear();  // more than two words
-            const size_t dot = target.find('.');
-            requireKey(
-                dot != std::string::npos && dot > 0 && dot + 1 < target.size() && !value.empty(),
-                name, "set", set, "items are 'Section.key value', e.g. 'FastSLAM.num_threads 2'");
-            d.set.push_back({target.substr(0, dot), target.substr(dot + 1), value});
+            std::array<std::string, 3> setting;
+            requireKey(detail::parseSetting(item, setting), name, "set", set,
+                       "items are 'Section.key value', e.g. 'FastSLAM.num_threads 2'");
+            d.set.push_back(setting);
         }
         o.datasets.push_back(d);
     }

@@ -30,7 +30,10 @@ struct FastSlamPdf::Association
     int index = -1;  //!< landmark index in the particle's map; -1: none accepted
     RangeBearingPrediction pred;
     Matrix2 Q;  //!< H_m P H_m^T + R (no pose term)
-    double logLik = -std::numeric_limits<double>::infinity();
+    /** log N(nu; 0, S) and nu^T S^-1 nu, S including the pose term where one was given. */
+    GaussianLogLik ll{-std::numeric_limits<double>::infinity(),
+                      std::numeric_limits<double>::infinity()};
+    bool outlier = false;  //!< known ID, but the innovation is beyond the gate: not applied
 };
 
 FastSlamPdf::FastSlamPdf(size_t numParticles)
@@ -48,6 +51,23 @@ void FastSlamPdf::reset(size_t numParticles)
     m_invalidMeasurements = 0;
     m_underflowSteps = 0;
     m_prunedLandmarks = 0;
+    m_outliers = 0;
+    m_weighed = false;
+}
+
+void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
+{
+    if (!(cellSize > 0)) throw std::invalid_argument("setMap: cellSize must be > 0");
+    m_cellSize = cellSize;
+    m_idToIndex.clear();
+    SharedLandmarkMap shared;
+    shared.setCellSize(cellSize);
+    for (size_t i = 0; i < map.size(); i++)
+    {
+        shared.push_back(map[i]);
+        if (map[i].id >= 0) m_idToIndex[map[i].id] = i;
+    }
+    for (auto& p : m_particles) p.d.landmarks = shared;
 }
 
 std::vector<double> FastSlamPdf::logWeights() const
@@ -90,7 +110,7 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
         const Vector3 d(p.d.pose.x - mean.x, p.d.pose.y - mean.y,
                         wrapAngle(p.d.pose.phi - mean.phi));
         sw += w;
-        cov += w * d * d.transpose();
+        cov += w * (d * d.transpose() + p.d.poseCov);  // spread + each one's pending odometry
     }
     return cov / sw;
 }
@@ -142,6 +162,9 @@ std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
                 if (options.std_bearing <= 0) varBearing = d.covariance(1, 1);
                 if (options.std_range <= 0 && options.std_bearing <= 0) covRB = d.covariance(0, 1);
             }
+            if (options.std_range_per_m > 0)
+                varRange = mrpt::square(std::sqrt(view.varRange) +
+                                        options.std_range_per_m * std::max(0.0, double(d.range)));
             if (!(varRange > 0) || !(varBearing > 0) || !std::isfinite(varRange) ||
                 !std::isfinite(varBearing) || !std::isfinite(covRB))
                 throw std::invalid_argument(
@@ -179,13 +202,20 @@ bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
     return logLik >= options.association_threshold;
 }
 
+double FastSlamPdf::weightOf(const Association& a) const
+{
+    return robustLogLik(a.ll, options.likelihood_dof);
+}
+
 double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
 {
     if (options.association_threshold_type == ThresholdType::LogLikelihood)
         return options.association_threshold;
     // The likelihood of a measurement at the gate under the sensor noise alone:
-    return gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity()).logLik -
-           0.5 * std::log(m.R.determinant());
+    GaussianLogLik atGate =
+        gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity());
+    atGate.logLik -= 0.5 * std::log(m.R.determinant());
+    return robustLogLik(atGate, options.likelihood_dof);
 }
 
 /* Why the radii are safe. Let p_s be the sensor position, z = (z_r, z_b) the measurement and
@@ -240,8 +270,10 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
 
 FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
                                                 const TPose2D& x, const Matrix3* poseCov,
-                                                const Measurement& m, bool checkVisibility) const
+                                                const Matrix3* gateCov, const Measurement& m,
+                                                bool checkVisibility) const
 {
+    if (!gateCov) gateCov = poseCov;
     Association best;
     const auto evaluate = [&](size_t i, bool gate)
     {
@@ -250,7 +282,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         const Matrix2 Q = innovationCovariance(lm, pred, m.R);
         Matrix2 S = Q;
         if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
-        if (checkVisibility)
+        if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
         {
             const double k = options.visibility_margin_sigma;
             const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
@@ -258,9 +290,16 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
             if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return;
             if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return;
         }
-        const GaussianLogLik ll = gaussianLogLik2(innovation(m.z, pred.z), S);
-        if (gate && !accepted(ll.logLik, ll.mahalanobis2)) return;
-        if (ll.logLik > best.logLik) best = {static_cast<int>(i), pred, Q, ll.logLik};
+        const Vector2 nu = innovation(m.z, pred.z);
+        const GaussianLogLik ll = gaussianLogLik2(nu, S);
+        if (gate)
+        {
+            GaussianLogLik g = ll;
+            if (gateCov != poseCov)
+                g = gaussianLogLik2(nu, Q + pred.H_x * (*gateCov) * pred.H_x.transpose());
+            if (!accepted(g.logLik, g.mahalanobis2)) return;
+        }
+        if (ll.logLik > best.ll.logLik) best = {static_cast<int>(i), pred, Q, ll};
     };
     if (options.use_landmark_ids)
     {
@@ -270,11 +309,16 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
             const auto it = m_idToIndex.find(m.id);
             if (it != m_idToIndex.end()) index = it->second;
         }
-        if (index < p.landmarks.size()) evaluate(index, false);
+        if (index < p.landmarks.size())
+        {
+            evaluate(index, false);
+            best.outlier = !accepted(best.ll.logLik, best.ll.mahalanobis2);
+            scratch.outliers += best.outlier;
+        }
         return best;
     }
     std::array<double, SharedLandmarkMap::kTiers> radius{};
-    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
+    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, gateCov, m, radius))
     {
         for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
         return best;
@@ -395,24 +439,56 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     const size_t before = p.landmarks.size();
     scratch.seen.clear();
     const Matrix3 J = composeJacobianIncrement(p.pose);
+    // The prior of this step: the odometry since the last draw composed with this step's.
     PoseGaussian pose;
     pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
+    const bool pending = !p.poseCov.isZero(0);
+    if (pending)
+    {
+        const TPose2D& u = motion.mean();
+        const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
+        Matrix3 Jx = Matrix3::Identity();  // d(x (+) u) / dx
+        Jx(0, 2) = -s * u.x - c * u.y;
+        Jx(1, 2) = c * u.x - s * u.y;
+        pose.cov += Jx * p.poseCov * Jx.transpose();
+    }
+    if (measurements.empty())
+    {  // Nothing to weigh or correct with: defer the draw (all algorithms alike).
+        p.pose = compose(p.pose, motion.mean());
+        p.poseCov = pose.cov;
+        if (options.landmark_existence)
+            scratch.prunedTotal += updateExistence(p, views, before, scratch);
+        return;
+    }
+    // Where the odometry-only algorithms start: the pending odometry drawn, then this step's.
+    const PoseGaussian gap{p.pose, p.poseCov};
+    p.poseCov.setZero();
+    const auto drawMotion = [&]
+    {
+        const TPose2D start = pending ? sampleGaussian(gap, rng) : gap.mean;
+        return compose(start, motion.sample(rng));
+    };
 
     switch (options.algorithm)
     {
         case Algorithm::FastSLAM1:
         {
-            p.pose = compose(p.pose, motion.sample(rng));
+            p.pose = drawMotion();
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(scratch, p, p.pose, nullptr, m, false);
+                const Association a = associate(scratch, p, p.pose, nullptr, nullptr, m, false);
+                if (a.outlier)
+                {  // weighed, but not applied
+                    logW += weightOf(a);
+                    continue;
+                }
                 if (a.index < 0)
                 {
                     addLandmark(p, p.pose, m, scratch);
                     logW += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += a.logLik;
+                logW += weightOf(a);
                 p.landmarks.modify(a.index,
                                    [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
                 markSeen(p, a.index, scratch);
@@ -428,14 +504,20 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             updates.clear();
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(scratch, p, pose.mean, &pose.cov, m, false);
+                const Association a =
+                    associate(scratch, p, pose.mean, &pose.cov, nullptr, m, false);
+                if (a.outlier)
+                {  // weighed, but not applied
+                    logW += weightOf(a);
+                    continue;
+                }
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
                     logW += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += a.logLik;
+                logW += weightOf(a);
                 correctPose(pose, a.pred, a.Q, m.z);
             }
             p.pose = sampleGaussian(pose, rng);
@@ -453,19 +535,25 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::CESLAM:
         case Algorithm::ACSLAM:
         {
-            pose.mean = compose(p.pose, motion.sample(rng));
+            pose.mean = drawMotion();
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(
                     scratch, p, pose.mean,
-                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, m, true);
+                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, nullptr, m,
+                    true);
+                if (a.outlier)
+                {  // weighed, but not applied
+                    logW += weightOf(a);
+                    continue;
+                }
                 if (a.index < 0)
                 {
                     addLandmark(p, pose.mean, m, scratch);
                     logW += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += a.logLik;  // eq. 3, at the pose before this correction
+                logW += weightOf(a);  // eq. 3, at the pose before this correction
                 correctPose(pose, a.pred, a.Q, m.z);
                 updateLandmarkAt(p, a.index, pose.mean, m, scratch);
             }
@@ -515,6 +603,7 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     }
     performSubstitution(indices);
     for (auto& p : m_particles) p.log_w = 0;
+    m_weighed = false;
 }
 
 void FastSlamPdf::prediction_and_update_pfStandardProposal(
@@ -526,7 +615,9 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             "[PF_options] adaptiveSampleSize must be true: acslam's PDF resamples itself "
             "(MRPT 2.5.8's resampling leaves stale weights)");
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
-    if (m_steps > 0) resample(pfOpts);
+    // Weights unchanged since the last resampling hold nothing to select on: resampling them
+    // again would only lose particles at random (ACSLAM's tournament in a gap of odometry).
+    if (m_steps > 0 && m_weighed) resample(pfOpts);
 
     auto odometry = action ? action->getBestMovementEstimation() : nullptr;
     // MRPT ranks odometry by the determinant of its covariance and returns none when that is
@@ -586,8 +677,13 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         for (const auto& e : errors)
             if (e) std::rethrow_exception(e);
     }
+    if (!measurements.empty()) m_weighed = true;
     recoverFromUnderflow(logWBefore);
-    for (Scratch& sc : m_scratch) m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
+    for (Scratch& sc : m_scratch)
+    {
+        m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
+        m_outliers += static_cast<double>(std::exchange(sc.outliers, 0)) / static_cast<double>(n);
+    }
     m_steps++;
 }
 

@@ -31,7 +31,9 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     existence_miss = readDouble(c, s, "existence_miss", existence_miss);
     existence_max = readDouble(c, s, "existence_max", existence_max);
     existence_prune_below = readDouble(c, s, "existence_prune_below", existence_prune_below);
+    likelihood_dof = readDouble(c, s, "likelihood_dof", likelihood_dof);
     std_range = readDouble(c, s, "std_range", std_range);
+    std_range_per_m = readDouble(c, s, "std_range_per_m", std_range_per_m);
     std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
     min_range = readDouble(c, s, "min_range", min_range);
     max_range = readDouble(c, s, "max_range", max_range);
@@ -60,7 +62,10 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
                "must be >= existence_hit");
     requireKey(existence_prune_below < existence_hit, s, "existence_prune_below",
                existence_prune_below, "must be < existence_hit (else every landmark is pruned)");
+    requireKey(likelihood_dof >= 0, s, "likelihood_dof", likelihood_dof,
+               "must be >= 0 (0: Gaussian)");
     requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
+    requireKey(std_range_per_m >= 0, s, "std_range_per_m", std_range_per_m, "must be >= 0");
     requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
     requireKey(max_range >= 0, s, "max_range", max_range, "must be >= 0");
     requireKey(field_of_view >= 0 && field_of_view <= 2 * M_PI, s, "field_of_view_deg",
@@ -104,7 +109,13 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "existence_max", existence_max, "the score's cap");
     writeKey(c, s, "existence_prune_below", existence_prune_below,
              "a landmark whose score falls below this is removed");
+    writeKey(c, s, "likelihood_dof", likelihood_dof,
+             "degrees of freedom of the Student-t likelihood of each associated measurement "
+             "(heavy tails: an outlier cannot erase a particle); 0: Gaussian (eq. 3)");
     writeKey(c, s, "std_range", std_range, "range noise, 1-sigma [m]; 0: from each observation");
+    writeKey(c, s, "std_range_per_m", std_range_per_m,
+             "growth of the range sigma with range [m/m]: sigma_r = std_range (or the "
+             "observation's) + std_range_per_m * r; 0: constant (or per-measurement covariance)");
     writeDegrees(c, s, "std_bearing_deg", std_bearing,
                  "bearing noise, 1-sigma [deg]; 0: from each observation");
     writeKey(c, s, "min_range", min_range, "[m]; negative: from each observation");

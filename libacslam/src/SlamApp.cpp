@@ -25,6 +25,7 @@
 #include <stdexcept>
 
 #include "detail/errors.h"
+#include "detail/ini.h"
 
 namespace acslam
 {
@@ -142,6 +143,10 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
     if (r.underflow_steps > 0)
         n += std::snprintf(buf + n, sizeof(buf) - n,
                            "%zu steps with every likelihood underflowed, ", r.underflow_steps);
+    if (r.outlier_measurements > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "%.1f outlier measurements not applied (per particle), ",
+                           r.outlier_measurements);
     std::snprintf(buf + n, sizeof(buf) - n,
                   "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
                   r.mean_particles, r.filter_cpu_s);
@@ -165,6 +170,9 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
                                       "N", cmd);
     TCLAP::ValueArg<std::string> out("", "out", "output directory", false, "", "DIR", cmd);
+    TCLAP::MultiArg<std::string> set(
+        "", "set", "'Section.key value': sets one INI key over the file (repeatable)", false,
+        "SETTING", cmd);
     TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
     if (!parseCommand(cmd, argc, argv, 2)) return {};
 
@@ -189,6 +197,15 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         f.content.write("FastSLAM", "algorithm", algorithm.getValue());
     }
     if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
+    for (const std::string& item : set.getValue())
+    {
+        std::array<std::string, 3> setting;
+        if (!detail::parseSetting(item, setting))
+            throw std::invalid_argument("--set '" + item +
+                                        "': expected 'Section.key value', e.g. "
+                                        "'FastSLAM.algorithm FastSLAM2'");
+        f.content.write(setting[0], setting[1], setting[2]);
+    }
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
     return [cfg, outDir = out.getValue()](std::ostream& o)
     {
@@ -317,6 +334,12 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
         "", "max-step-interval",
         "mrclam: insert odometry-only steps so that none spans more than S seconds (0: off)", false,
         0, "S", cmd);
+    TCLAP::ValueArg<double> carA("", "laser-ahead",
+                                 "victoria-park: laser ahead of the rear axle, a [m]", false, 0,
+                                 "M", cmd);
+    TCLAP::ValueArg<double> carB("", "laser-left",
+                                 "victoria-park: laser left of the car's centre line, b [m]", false,
+                                 0, "M", cmd);
     if (!parseCommand(cmd, argc, argv, 3)) return {};
     const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
     {
@@ -332,6 +355,8 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
         o.dir = dir.getValue();
         if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
         if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
+        if (carA.isSet()) o.a = carA.getValue();
+        if (carB.isSet()) o.b = carB.getValue();
         return [o, prefix](std::ostream& os)
         {
             const VictoriaParkImport im = importVictoriaPark(o);

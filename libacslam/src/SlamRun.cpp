@@ -78,6 +78,9 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                "must be > 0");
     ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
     ground_truth_landmarks = c.read_string(s, "ground_truth_landmarks", ground_truth_landmarks);
+    initial_map = c.read_string(s, "initial_map", initial_map);
+    initial_map_std = readDouble(c, s, "initial_map_std", initial_map_std);
+    requireKey(initial_map_std > 0, s, "initial_map_std", initial_map_std, "must be > 0");
     requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2, s,
                "ground_truth_has_yaw", ground_truth_has_yaw,
                "position-only truth needs ground_truth_alignment = SE2");
@@ -113,6 +116,11 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
              "false: position-only truth (GPS), no yaw metrics");
     writePath("ground_truth_landmarks", ground_truth_landmarks,
               "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth");
+    writePath("initial_map", initial_map,
+              "landmarks every particle starts with, x y z type 0 0 ID, in the frame of the "
+              "first step (optional: localization in a known map)");
+    writeKey(c, s, "initial_map_std", initial_map_std,
+             "position sigma of each initial_map landmark [m]");
     writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
     writeKey(c, s, "method", method,
              "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])");
@@ -140,6 +148,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.run.rawlog = detail::resolvePath(cfg.run.rawlog, baseDir);
     cfg.run.ground_truth = detail::resolvePath(cfg.run.ground_truth, baseDir);
     cfg.run.ground_truth_landmarks = detail::resolvePath(cfg.run.ground_truth_landmarks, baseDir);
+    cfg.run.initial_map = detail::resolvePath(cfg.run.initial_map, baseDir);
     loadPfOptions(cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
     {
@@ -328,6 +337,19 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     ConfiguredFilter filter(config);
     FastSlamPdf& pdf = filter.pdf;
     CParticleFilter& pf = filter.pf;
+    if (!config.run.initial_map.empty())
+    {
+        std::vector<Landmark> map;
+        for (const auto& t : loadLandmarks(config.run.initial_map))
+        {
+            Landmark l;
+            l.mean = {t.x, t.y};
+            l.cov = Matrix2::Identity() * mrpt::square(config.run.initial_map_std);
+            l.id = t.id;
+            map.push_back(l);
+        }
+        pdf.setMap(map, 1.0);
+    }
 
     double sumParticles = 0;
     r.min_particles = std::numeric_limits<size_t>::max();
@@ -365,6 +387,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
     r.invalid_measurements += pdf.invalidMeasurements();
     r.underflow_steps = pdf.underflowSteps();
+    r.outlier_measurements = pdf.outlierMeasurements();
     r.landmarks = pdf.bestParticle().landmarks.toVector();
     for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
@@ -658,6 +681,7 @@ std::string metricsJson(const SlamResult& r)
         {"peak_memory_mib", num(r.peak_memory_mib)},
         {"invalid_measurements", std::to_string(r.invalid_measurements)},
         {"underflow_steps", std::to_string(r.underflow_steps)},
+        {"outlier_measurements", num(r.outlier_measurements)},
         {"note", quoted(r.note)},
     };
     std::string out = "{\n";

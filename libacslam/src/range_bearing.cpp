@@ -96,6 +96,23 @@ GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S)
     return {-0.5 * d2 - std::log(2 * M_PI) - 0.5 * std::log(det), d2};
 }
 
+double robustLogLik(const GaussianLogLik& g, double dof)
+{
+    if (!(dof > 0) || !std::isfinite(g.logLik)) return g.logLik;
+    // g.logLik = -d2 / 2 - log(2 pi) - log|S| / 2, hence log|S| / 2:
+    const double halfLogDet = -g.logLik - 0.5 * g.mahalanobis2 - std::log(2 * M_PI);
+    return std::lgamma(0.5 * (dof + 2)) - std::lgamma(0.5 * dof) - std::log(dof * M_PI) -
+           halfLogDet - 0.5 * (dof + 2) * std::log1p(g.mahalanobis2 / dof);
+}
+
+Matrix2 RangeBearingNoise::covariance(double range) const
+{
+    Matrix2 R = Matrix2::Zero();
+    R(0, 0) = rangeSigma(range) * rangeSigma(range);
+    R(1, 1) = stdBearing * stdBearing;
+    return R;
+}
+
 MeasurementFault checkMeasurement(double range, double bearing, const SensorLimits& limits)
 {
     if (!std::isfinite(range) || !std::isfinite(bearing)) return MeasurementFault::NotFinite;

@@ -49,7 +49,13 @@ enum class CorrectedPose
  * particle shares the map's chunks until one of the copies writes to them). */
 struct FastSlamParticle
 {
+    /** Robot pose; after steps without measurements, the mean of the odometry composed since
+     * the particle's pose was last drawn. */
     TPose2D pose{0, 0, 0};
+    /** Covariance of that odometry since the last draw (world frame, [m^2, rad^2]): zero
+     * after every step with measurements. Steps without measurements only move the mean and
+     * grow this, so that the next proposal spans the whole gap. */
+    Matrix3 poseCov = Matrix3::Zero();
     SharedLandmarkMap landmarks;
 };
 
@@ -130,8 +136,17 @@ public:
         double existence_max = 5.0;
         double existence_prune_below = 0.5;
 
+        /** Degrees of freedom of the Student-t likelihood that weighs every associated
+         * measurement (the same innovation covariance S as the Gaussian, heavier tails); 0:
+         * the Gaussian of eq. 3. */
+        double likelihood_dof = 0;
+
         // Sensor model overrides (0 or negative: take the value of each observation)
         double std_range = 0;                 //!< range noise, 1-sigma [m]
+        /** > 0: the range sigma grows with the measured range r: std_range (or the
+         * observation's sensor_std_range) + std_range_per_m * r, replacing the range variance
+         * of per-measurement covariances [m/m]. */
+        double std_range_per_m = 0;
         double std_bearing = 0;               //!< bearing noise, 1-sigma [rad]; INI key in degrees
         double min_range = -1;                //!< [m]
         double max_range = 0;                 //!< [m]
@@ -147,6 +162,11 @@ public:
 
     /** All particles back at the origin with empty maps and equal weights. */
     void reset(size_t numParticles);
+
+    /** Gives every particle the same map (e.g. a known one, for localization only); with
+     * use_landmark_ids, measurements find the landmarks by their `id`. `cellSize`: side of
+     * the grid cells of the maps' spatial index [m]. */
+    void setMap(const std::vector<Landmark>& map, double cellSize);
 
     /** Seeds the PDF's own random streams (motion sampling and resampling). */
     void setSeed(uint32_t seed)
@@ -169,8 +189,9 @@ public:
     /** Weighted mean pose (circular mean for the heading). */
     TPose2D weightedMeanPose() const;
     /** Weighted covariance of the particle poses about weightedMeanPose() (heading deviations
-     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i d_i
-     * d_i^T [m^2, rad^2]. Zero when all particles coincide. */
+     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i (d_i
+     * d_i^T + poseCov_i) [m^2, rad^2] (the spread plus each particle's pending odometry).
+     * Zero when all particles coincide with nothing pending. */
     Matrix3 weightedPoseCovariance() const;
     /** Log-weights of all particles. */
     std::vector<double> logWeights() const;
@@ -182,6 +203,9 @@ public:
     /** Measurements skipped so far because checkMeasurement() rejected them under the
      * sensor limits in use (the options' overrides, else the observation's own). */
     size_t invalidMeasurements() const { return m_invalidMeasurements; }
+    /** Measurements with known landmark IDs whose innovation lay beyond the association gate,
+     * so that they were not applied, summed over steps and averaged over the particles. */
+    double outlierMeasurements() const { return m_outliers; }
     /** Steps so far in which every particle's likelihood underflowed (each step's weight
      * factor below exp(-744), zero as a double, or not finite). Log weights keep such a step
      * meaningful; if no weight is finite any more, all become equal. */
@@ -230,6 +254,7 @@ private:
         std::vector<uint32_t> seen;    //!< landmarks associated in this step
         std::vector<uint32_t> pruned;  //!< landmarks to remove after this step
         size_t prunedTotal = 0;        //!< landmarks removed, not yet added to the total
+        size_t outliers = 0;           //!< (particle, measurement) outliers, not yet counted
     };
     SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
     /** landmark_existence: + existence_hit for landmark i (seen this step). */
@@ -239,9 +264,16 @@ private:
      * before this step (newer landmarks were just created). Returns the count removed. */
     size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
                            Scratch& scratch) const;
+    /** The most likely landmark for `m` seen from `x` that passes the gate (known IDs: the
+     * landmark with m's ID, or an outlier when beyond the gate). The likelihood's S includes
+     * H_x poseCov H_x^T when poseCov is given; the gate uses gateCov instead (nullptr: the
+     * same as poseCov). */
     Association associate(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
-                          const Matrix3* poseCov, const Measurement& m, bool checkVisibility) const;
+                          const Matrix3* poseCov, const Matrix3* gateCov, const Measurement& m,
+                          bool checkVisibility) const;
     bool accepted(double logLik, double mahalanobis2) const;
+    /** The log weight factor of an associated measurement (robust when likelihood_dof > 0). */
+    double weightOf(const Association& a) const;
     /** Per covariance tier of `map`, a radius about the measured point outside which no
      * landmark can pass the association gate; false: no finite bound (check all). */
     bool gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov, const Measurement& m,
@@ -264,6 +296,8 @@ private:
     size_t m_invalidMeasurements = 0;
     size_t m_underflowSteps = 0;
     size_t m_prunedLandmarks = 0;
+    double m_outliers = 0;
+    bool m_weighed = false;  //!< a step with measurements changed the weights since resampling
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

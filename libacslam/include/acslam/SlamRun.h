@@ -48,6 +48,10 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     double landmark_gate = 1.0;  //!< [m] an estimate farther from every true landmark is spurious
     bool ground_truth_has_yaw = true;    //!< false: position only (GPS)
     std::string ground_truth_landmarks;  //!< true landmarks (optional), ground truth's frame
+    /** Landmarks every particle starts with (optional; x y z type 0 0 ID, the filter's frame:
+     * that of the first step), for localization in a known map. */
+    std::string initial_map;
+    double initial_map_std = 0.01;  //!< [m] position sigma of each initial_map landmark
     uint32_t random_seed = 1;            //!< seed of the filter's random stream
     Method method = Method::FastSLAM;    //!< what runs
     PoseEstimate estimate = PoseEstimate::BestParticle;
@@ -120,7 +124,9 @@ struct SlamResult
     /** Measurements skipped as invalid: removed when the rawlog was read, plus those the
      * filter rejected under its overridden sensor limits. */
     size_t invalid_measurements = 0;
-    size_t underflow_steps = 0;           //!< steps where every particle's likelihood underflowed
+    size_t underflow_steps = 0;  //!< steps where every particle's likelihood underflowed
+    /** Known-ID measurements beyond the gate (not applied), per particle on average. */
+    double outlier_measurements = 0;
     std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
 };

@@ -75,6 +75,26 @@ struct GaussianLogLik
 };
 GaussianLogLik gaussianLogLik2(const Vector2& nu, const Matrix2& S);
 
+/** The log-likelihood of `g` (an innovation's Gaussian log-density and squared Mahalanobis
+ * distance d2 under S) under a bivariate Student-t with `dof` degrees of freedom and the same
+ * scale matrix S: log Gamma((dof + 2) / 2) - log Gamma(dof / 2) - log(dof pi) - log|S| / 2 -
+ * (dof + 2) / 2 log(1 + d2 / dof). Heavier-tailed than the Gaussian, so one measurement far
+ * off cannot make a particle's weight vanish; dof <= 0 returns the Gaussian g.logLik. */
+double robustLogLik(const GaussianLogLik& g, double dof);
+
+/** Noise of a range-bearing sensor: range sigma stdRange + stdRangePerMetre * range, bearing
+ * sigma stdBearing, uncorrelated. */
+struct RangeBearingNoise
+{
+    double stdRange = 0;          //!< [m]
+    double stdRangePerMetre = 0;  //!< growth of the range sigma with range [m/m]
+    double stdBearing = 0;        //!< [rad]
+
+    double rangeSigma(double range) const { return stdRange + stdRangePerMetre * range; }
+    /** The covariance of a measurement at `range` [m]: diag(sigma_r^2, sigma_b^2). */
+    Matrix2 covariance(double range) const;
+};
+
 /** Why a measurement cannot be used. */
 enum class MeasurementFault
 {

@@ -9,6 +9,7 @@
 
 #include <mrpt/typemeta/TEnumType.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -125,6 +126,20 @@ inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
                          const std::string& key, double radians, const std::string& comment)
 {
     writeKey(c, s, key, mrpt::RAD2DEG(radians), comment);
+}
+
+/** One "Section.key value" setting (as compare's `set` and run's --set take them); false
+ * when `item` is not exactly two words with a dotted first one. */
+inline bool parseSetting(const std::string& item, std::array<std::string, 3>& out)
+{
+    std::istringstream ss(item);
+    std::string target, value, extra;
+    ss >> target >> value;
+    if (ss >> extra || value.empty()) return false;
+    const size_t dot = target.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 >= target.size()) return false;
+    out = {target.substr(0, dot), target.substr(dot + 1), value};
+    return true;
 }
 
 /** Every key of `section` in `ini` must be one that `saved` (the options written out) has. */
