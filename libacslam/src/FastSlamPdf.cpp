@@ -110,7 +110,7 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
         const Vector3 d(p.d.pose.x - mean.x, p.d.pose.y - mean.y,
                         wrapAngle(p.d.pose.phi - mean.phi));
         sw += w;
-        cov += w * (d * d.transpose() + p.d.poseCov);  // spread + each one's pending odometry
+        cov += w * d * d.transpose();
     }
     return cov / sw;
 }
@@ -312,7 +312,8 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         if (index < p.landmarks.size())
         {
             evaluate(index, false);
-            best.outlier = !accepted(best.ll.logLik, best.ll.mahalanobis2);
+            const double g = options.known_id_gate;
+            best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
             scratch.outliers += best.outlier;
         }
         return best;
@@ -439,41 +440,14 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     const size_t before = p.landmarks.size();
     scratch.seen.clear();
     const Matrix3 J = composeJacobianIncrement(p.pose);
-    // The prior of this step: the odometry since the last draw composed with this step's.
     PoseGaussian pose;
     pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
-    const bool pending = !p.poseCov.isZero(0);
-    if (pending)
-    {
-        const TPose2D& u = motion.mean();
-        const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
-        Matrix3 Jx = Matrix3::Identity();  // d(x (+) u) / dx
-        Jx(0, 2) = -s * u.x - c * u.y;
-        Jx(1, 2) = c * u.x - s * u.y;
-        pose.cov += Jx * p.poseCov * Jx.transpose();
-    }
-    if (measurements.empty())
-    {  // Nothing to weigh or correct with: defer the draw (all algorithms alike).
-        p.pose = compose(p.pose, motion.mean());
-        p.poseCov = pose.cov;
-        if (options.landmark_existence)
-            scratch.prunedTotal += updateExistence(p, views, before, scratch);
-        return;
-    }
-    // Where the odometry-only algorithms start: the pending odometry drawn, then this step's.
-    const PoseGaussian gap{p.pose, p.poseCov};
-    p.poseCov.setZero();
-    const auto drawMotion = [&]
-    {
-        const TPose2D start = pending ? sampleGaussian(gap, rng) : gap.mean;
-        return compose(start, motion.sample(rng));
-    };
 
     switch (options.algorithm)
     {
         case Algorithm::FastSLAM1:
         {
-            p.pose = drawMotion();
+            p.pose = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(scratch, p, p.pose, nullptr, nullptr, m, false);
@@ -535,7 +509,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::CESLAM:
         case Algorithm::ACSLAM:
         {
-            pose.mean = drawMotion();
+            pose.mean = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(

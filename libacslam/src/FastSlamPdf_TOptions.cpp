@@ -18,6 +18,8 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
         readEnum(c, s, "association_threshold_type", association_threshold_type);
     association_threshold = readDouble(c, s, "association_threshold", association_threshold);
     visibility_margin_sigma = readDouble(c, s, "visibility_margin_sigma", visibility_margin_sigma);
+    known_id_gate = readDouble(c, s, "known_id_gate", known_id_gate);
+    requireKey(known_id_gate >= 0, s, "known_id_gate", known_id_gate, "must be >= 0 (0: no gate)");
     corrected_pose = readEnum(c, s, "corrected_pose", corrected_pose);
     pose_uncertainty_in_association =
         readBool(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association);
@@ -84,6 +86,9 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
              "log-likelihood [nats] (eq. 3, range in m, bearing in rad)");
     writeKey(c, s, "association_threshold", association_threshold,
              "a measurement joins its most likely landmark if within it, else starts a new one");
+    writeKey(c, s, "known_id_gate", known_id_gate,
+             "known IDs: an innovation beyond this Mahalanobis distance is an outlier, weighed "
+             "but not applied [sigma]; 0: no gate");
     writeKey(c, s, "visibility_margin_sigma", visibility_margin_sigma,
              "CESLAM/ACSLAM: skip landmarks predicted out of range or view by more than this "
              "[sigma]");

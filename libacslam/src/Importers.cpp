@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "detail/odometry.h"
+#include "detail/raw_files.h"
 #include "detail/text_rows.h"
 
 namespace acslam
@@ -52,121 +54,21 @@ MotionModelParameters mrclamMotionModel()
 
 namespace
 {
-std::string at(const std::string& path, size_t line)
-{
-    return path + ":" + std::to_string(line) + ": ";
-}
-
-std::string number(double x)
-{
-    std::ostringstream o;
-    o.precision(15);
-    o << x;
-    return o.str();
-}
-
-std::string inDir(const std::string& dir, const std::string& name)
-{
-    if (dir.empty() || dir.back() == '/') return dir + name;
-    return dir + "/" + name;
-}
-
-void requireColumns(const std::vector<double>& v, size_t n, const char* names,
-                    const std::string& path, size_t line)
-{
-    if (v.size() != n)
-        throw std::runtime_error(at(path, line) + "expected " + std::to_string(n) + " columns (" +
-                                 names + "), found " + std::to_string(v.size()));
-}
-
-/** The header of a CSV must name `n` columns (forEachRow skips it unchecked). */
-void requireCsvHeader(const std::string& path, size_t n, const char* names)
-{
-    std::ifstream f(path);
-    if (!f) throw std::runtime_error(path + ": no such file");
-    std::string line;
-    for (size_t lineNo = 1; std::getline(f, line); lineNo++)
-    {
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '%' || line[first] == '#') continue;
-        const size_t found = std::count(line.begin(), line.end(), ',') + 1;
-        char* end = nullptr;
-        std::strtod(line.c_str() + first, &end);
-        if (end != line.c_str() + first)
-            throw std::runtime_error(at(path, lineNo) + "expected a header line (" + names +
-                                     "), found numbers");
-        if (found != n)
-            throw std::runtime_error(at(path, lineNo) + "header has " + std::to_string(found) +
-                                     " columns, expected " + std::to_string(n) + " (" + names +
-                                     ")");
-        return;
-    }
-    throw std::runtime_error(path + ": empty file");
-}
-
-/** A value that must be a whole number in [lo, hi]. */
-long long integerIn(double x, long long lo, long long hi, const char* what, const std::string& path,
-                    size_t line)
-{
-    if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
-        throw std::runtime_error(at(path, line) + what + " " + number(x) +
-                                 " is not an integer in " + std::to_string(lo) + ".." +
-                                 std::to_string(hi));
-    return static_cast<long long>(x);
-}
-
-void requireIncreasing(double previous, double t, bool strictly, const std::string& path,
-                       size_t line)
-{
-    if (strictly ? !(t > previous) : !(t >= previous))
-        throw std::runtime_error(at(path, line) + "time " + number(t) +
-                                 (strictly ? " does not increase" : " goes backwards") +
-                                 " (previous " + number(previous) + ")");
-}
+using detail::at;
+using detail::inDir;
+using detail::integerIn;
+using detail::number;
+using detail::requireColumns;
+using detail::requireCsvHeader;
+using detail::requireIncreasing;
 
 void requireOption(bool ok, const std::string& what)
 {
     if (!ok) throw std::invalid_argument(what);
 }
 
-/** Exact motion of a unicycle at speed v [m/s] and yaw rate w [rad/s] for dt [s]. */
-TPose2D unicycleArc(double v, double w, double dt)
-{
-    const double d = v * dt, th = w * dt;
-    if (std::abs(th) < 1e-6)  // series of sin(th)/th and (1 - cos th)/th
-        return {d * (1 - th * th / 6), d * th / 2 * (1 - th * th / 12), th};
-    return {d * std::sin(th) / th, d * (1 - std::cos(th)) / th, th};
-}
-
-/** Integrates odometry held constant from each sample's time to the next one's (zero motion
- * before the first sample; the last one holds on). Times must not decrease; of equal times the
- * later sample wins. Calls must move forward in time. */
-class PiecewiseOdometry
-{
-public:
-    explicit PiecewiseOdometry(const std::vector<double>& times) : m_times(times) {}
-
-    /** Increment from `from` to `to` in the frame at `from`; piece(k, dt) is the increment of
-     * sample k held for dt. */
-    template <typename Piece>
-    TPose2D increment(double from, double to, Piece piece)
-    {
-        TPose2D acc{0, 0, 0};
-        double t = from;
-        while (t < to)
-        {
-            while (m_next < m_times.size() && m_times[m_next] <= t) m_next++;
-            const double end = m_next < m_times.size() ? std::min(m_times[m_next], to) : to;
-            if (m_next > 0) acc = compose(acc, piece(m_next - 1, end - t));
-            t = end;
-        }
-        return acc;
-    }
-
-private:
-    const std::vector<double>& m_times;
-    size_t m_next = 0;  //!< first sample after the current time
-};
+using detail::PiecewiseOdometry;
+using detail::unicycleArc;
 
 /** A frame with one bearing-range observation stamped `time` [s]. */
 struct Frame
@@ -306,14 +208,10 @@ VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
     PiecewiseOdometry integrator(odoTimes);
     const auto piece = [&](size_t k, double dt)
     {
-        const CarSample& s = odo[k];
-        const double tanSteer = std::tan(s.steering);
-        const double vc = s.speed / (1 - tanSteer * o.H / o.L);  // at the rear axle centre
-        const TPose2D axle = unicycleArc(vc, vc * tanSteer / o.L, dt);
         // The laser sits at (a, b, 0) on the axle frame: its motion is S^-1 (+) axle (+) S.
-        const double c = std::cos(axle.phi), sn = std::sin(axle.phi);
-        return TPose2D{axle.x + o.a * c - o.b * sn - o.a, axle.y + o.a * sn + o.b * c - o.b,
-                       axle.phi};
+        const CarSample& s = odo[k];
+        return detail::mountedIncrement(detail::carAxleArc(s.speed, s.steering, o.H, o.L, dt),
+                                        o.a, o.b);
     };
     Dataset& d = out.dataset;
     double previousTime = scans.front().time;

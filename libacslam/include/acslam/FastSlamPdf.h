@@ -49,13 +49,7 @@ enum class CorrectedPose
  * particle shares the map's chunks until one of the copies writes to them). */
 struct FastSlamParticle
 {
-    /** Robot pose; after steps without measurements, the mean of the odometry composed since
-     * the particle's pose was last drawn. */
     TPose2D pose{0, 0, 0};
-    /** Covariance of that odometry since the last draw (world frame, [m^2, rad^2]): zero
-     * after every step with measurements. Steps without measurements only move the mean and
-     * grow this, so that the next proposal spans the whole gap. */
-    Matrix3 poseCov = Matrix3::Zero();
     SharedLandmarkMap landmarks;
 };
 
@@ -102,6 +96,10 @@ public:
         /** Mahalanobis: largest accepted distance [sigma]; LogLikelihood: smallest accepted
          * log-likelihood [nats]. Also sets a new landmark's weight factor p0. */
         double association_threshold = 3.7;  // chi-square, 2 dof, 99.9 %
+        /** Known IDs: a measurement whose innovation lies beyond this Mahalanobis distance
+         * (under the algorithm's S) is an outlier: weighed, but neither corrects the pose nor
+         * updates the landmark [sigma]; 0: no gate. */
+        double known_id_gate = 0;
         /** CESLAM/ACSLAM: a landmark is out of view (likelihood 0, skipped) when its predicted
          * range or bearing is outside the sensor's limits by more than this many standard
          * deviations of the innovation [sigma]. */
@@ -189,9 +187,8 @@ public:
     /** Weighted mean pose (circular mean for the heading). */
     TPose2D weightedMeanPose() const;
     /** Weighted covariance of the particle poses about weightedMeanPose() (heading deviations
-     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i (d_i
-     * d_i^T + poseCov_i) [m^2, rad^2] (the spread plus each particle's pending odometry).
-     * Zero when all particles coincide with nothing pending. */
+     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i d_i
+     * d_i^T [m^2, rad^2]. Zero when all particles coincide. */
     Matrix3 weightedPoseCovariance() const;
     /** Log-weights of all particles. */
     std::vector<double> logWeights() const;
