@@ -11,6 +11,7 @@ add_library(acslam
   src/Metrics.cpp
   src/Dataset.cpp
   src/Importers.cpp
+  src/Calibration.cpp
   src/Simulator.cpp
   src/MrptBaselines.cpp
   src/SlamRun.cpp

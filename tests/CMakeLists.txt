@@ -15,6 +15,7 @@ add_executable(acslam_tests
   test_equivalence.cpp
   test_slam.cpp
   test_importers.cpp
+  test_calibration.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 # test_figures.cpp reads the PNGs back with cv::imread.

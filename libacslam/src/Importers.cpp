@@ -21,6 +21,7 @@
 #include "detail/odometry.h"
 #include "detail/raw_files.h"
 #include "detail/text_rows.h"
+#include "detail/victoria_park_files.h"
 
 namespace acslam
 {
@@ -114,18 +115,8 @@ void requireMotionModel(const MotionModelParameters& m)
                       "motion model: Gaussian parameters must be finite and >= 0");
 }
 
-// ------------------------------------------------------------------ Victoria Park
-struct CarSample
-{
-    double time, speed, steering;
-};
-
-struct ScanRows
-{
-    long long index = -1;
-    double time = 0;
-    std::vector<std::pair<double, double>> rangeBearing;  //!< laser frame, 0 ahead
-};
+using detail::CarSample;
+using detail::ScanRows;
 }  // namespace
 
 VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
@@ -145,64 +136,13 @@ VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
     VictoriaParkImport out;
 
     // Odometry: time, speed of the rear left wheel, steering.
-    const std::string odoPath = inDir(o.dir, "odometry.csv");
-    const char* odoNames = "time_s, speed_mps, steering_rad";
-    requireCsvHeader(odoPath, 3, odoNames);
-    std::vector<CarSample> odo;
+    const std::vector<CarSample> odo =
+        detail::readCarOdometry(inDir(o.dir, "odometry.csv"), o.H, o.L);
     std::vector<double> odoTimes;
-    detail::forEachRow(
-        odoPath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 3, odoNames, odoPath, line);
-            if (!odo.empty()) requireIncreasing(odo.back().time, v[0], false, odoPath, line);
-            const double t = std::tan(v[2]);
-            if (!(std::abs(v[2]) < M_PI / 2) || !(1 - t * o.H / o.L > 1e-3))
-                throw std::runtime_error(at(odoPath, line) + "steering " + number(v[2]) +
-                                         " rad is out of range for the car model");
-            odo.push_back({v[0], v[1], v[2]});
-            odoTimes.push_back(v[0]);
-        },
-        /*csv=*/true);
-    if (odo.empty()) throw std::runtime_error(odoPath + ": no rows");
+    for (const CarSample& s : odo) odoTimes.push_back(s.time);
 
     // Tree detections, grouped by scan.
-    const std::string detPath = inDir(o.dir, "tree_detections.csv");
-    const char* detNames = "scan_index, time_s, range_m, bearing_laser_rad_0_to_pi, diameter_m";
-    requireCsvHeader(detPath, 5, detNames);
-    std::vector<ScanRows> scans;
-    detail::forEachRow(
-        detPath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 5, detNames, detPath, line);
-            const long long index = integerIn(v[0], 0, 100000000, "scan index", detPath, line);
-            if (scans.empty() || index != scans.back().index)
-            {
-                if (!scans.empty())
-                {
-                    if (index < scans.back().index)
-                        throw std::runtime_error(at(detPath, line) + "scan index " +
-                                                 std::to_string(index) + " after " +
-                                                 std::to_string(scans.back().index));
-                    requireIncreasing(scans.back().time, v[1], true, detPath, line);
-                }
-                scans.push_back({index, v[1], {}});
-            }
-            else if (v[1] != scans.back().time)
-                throw std::runtime_error(at(detPath, line) + "scan " + std::to_string(index) +
-                                         " at time " + number(v[1]) + ", earlier rows say " +
-                                         number(scans.back().time));
-            if (!(v[2] > 0) || !(v[4] >= 0))
-                throw std::runtime_error(at(detPath, line) + "range " + number(v[2]) +
-                                         " m or diameter " + number(v[4]) + " m is not positive");
-            if (!(v[3] >= -1e-9 && v[3] <= M_PI + 1e-9))
-                throw std::runtime_error(at(detPath, line) + "bearing " + number(v[3]) +
-                                         " rad is outside 0..pi");
-            scans.back().rangeBearing.emplace_back(v[2] + v[4] / 2, v[3] - M_PI / 2);
-        },
-        /*csv=*/true);
-    if (scans.empty()) throw std::runtime_error(detPath + ": no rows");
+    const std::vector<ScanRows> scans = detail::readTreeScans(inDir(o.dir, "tree_detections.csv"));
 
     // One step per scan index; times of scans without detections interpolated.
     PiecewiseOdometry integrator(odoTimes);
@@ -210,8 +150,8 @@ VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
     {
         // The laser sits at (a, b, 0) on the axle frame: its motion is S^-1 (+) axle (+) S.
         const CarSample& s = odo[k];
-        return detail::mountedIncrement(detail::carAxleArc(s.speed, s.steering, o.H, o.L, dt),
-                                        o.a, o.b);
+        return detail::mountedIncrement(detail::carAxleArc(s.speed, s.steering, o.H, o.L, dt), o.a,
+                                        o.b);
     };
     Dataset& d = out.dataset;
     double previousTime = scans.front().time;
@@ -257,20 +197,7 @@ VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
 
     if (!o.references) return out;
 
-    const std::string gpsPath = inDir(o.dir, "gps.csv");
-    const char* gpsNames = "time_s, x_Lo_m, y_La_m";
-    requireCsvHeader(gpsPath, 3, gpsNames);
-    std::vector<StampedPose> gps;
-    detail::forEachRow(
-        gpsPath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 3, gpsNames, gpsPath, line);
-            if (!gps.empty()) requireIncreasing(gps.back().time, v[0], true, gpsPath, line);
-            gps.push_back({v[0], {v[1], v[2], 0}});
-        },
-        /*csv=*/true);
-    if (gps.empty()) throw std::runtime_error(gpsPath + ": no rows");
+    std::vector<StampedPose> gps = detail::readGps(inDir(o.dir, "gps.csv"));
     d.references.emplace_back("gps", std::move(gps));
 
     const std::string posesPath = inDir(o.dir, "isam2_reference_poses.txt");

@@ -2,6 +2,7 @@
 /** @file SlamApp.cpp
  * @brief Command-line parsing and dispatch of acslam-cli.
  */
+#include <acslam/Calibration.h>
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
 #include <acslam/Simulator.h>
@@ -402,6 +403,65 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
     };
 }
 
+/** Robots "A..B" or "A,B,..." (each 1..5). */
+std::vector<int> parseRobots(const std::string& text)
+{
+    const auto bad = [&]
+    {
+        return std::invalid_argument("--robots " + text +
+                                     ": expected A..B or a comma-separated list of robots 1..5");
+    };
+    const auto robot = [&](const std::string& s)
+    {
+        char* end = nullptr;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || v < 1 || v > 5) throw bad();
+        return static_cast<int>(v);
+    };
+    std::vector<int> out;
+    const auto dots = text.find("..");
+    if (dots != std::string::npos)
+    {
+        const int a = robot(text.substr(0, dots)), b = robot(text.substr(dots + 2));
+        if (b < a) throw bad();
+        for (int k = a; k <= b; k++) out.push_back(k);
+        return out;
+    }
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) out.push_back(robot(item));
+    if (out.empty()) throw bad();
+    return out;
+}
+
+std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* argv)
+{
+    const std::string kind = argc >= 3 ? argv[2] : "";
+    if (kind != "victoria-park" && kind != "mrclam")
+        throw std::invalid_argument(
+            "calibrate: give victoria-park or mrclam (try acslam-cli calibrate "
+            "victoria-park --help)");
+    TCLAP::CmdLine cmd("acslam-cli calibrate " + kind +
+                           ": the fits behind the import defaults, from the raw files (Markdown)",
+                       ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> dir("", "dir", "folder of the raw dataset files", true, "", "DIR",
+                                     cmd);
+    TCLAP::ValueArg<std::string> robots("", "robots", "mrclam: robots pooled (default 1..5)", false,
+                                        "1..5", "A..B", cmd);
+    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    if (kind == "victoria-park")
+    {
+        if (robots.isSet()) throw std::invalid_argument("--robots: only for calibrate mrclam");
+        VictoriaParkCalibrationOptions o;
+        o.dir = dir.getValue();
+        return [o](std::ostream& os) { os << toMarkdown(calibrateVictoriaPark(o)); };
+    }
+    MrclamCalibrationOptions o;
+    o.dir = dir.getValue();
+    o.robots = parseRobots(robots.getValue());
+    return [o](std::ostream& os) { os << toMarkdown(calibrateMrclam(o)); };
+}
+
 std::function<void(std::ostream&)> parseCompare(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli compare: every method on every dataset and seed", ' ', "0.1.0");
@@ -466,6 +526,9 @@ std::string SlamApp::usage()
            "  acslam-cli import victoria-park --dir DIR --out PREFIX\n"
            "  acslam-cli import mrclam --dir DIR [--robot N] [--hide-ids] --out PREFIX\n"
            "      Converts a raw dataset (../shared/datasets) to PREFIX.rawlog + ground truth.\n"
+           "  acslam-cli calibrate victoria-park --dir DIR\n"
+           "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5]\n"
+           "      Reproduces the import defaults that came from fits of the raw data (Markdown).\n"
            "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] --out DIR\n"
            "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
            "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
@@ -488,6 +551,8 @@ void SlamApp::initialize(int argc, const char* const* argv)
         m_job = parseSimulate(argc, argv);
     else if (command == "import")
         m_job = parseImport(argc, argv);
+    else if (command == "calibrate")
+        m_job = parseCalibrate(argc, argv);
     else if (command == "compare")
         m_job = parseCompare(argc, argv);
     else if (command == "soak")
