@@ -38,10 +38,11 @@ struct Golden
     std::vector<TPose2D> path;
 };
 
-std::string goldenPath(const std::string& dataset, Algorithm a)
+std::string goldenPath(const std::string& dataset, Algorithm a, Preset preset)
 {
     return std::string(ACSLAM_SOURCE_DIR) + "/tests/data/golden_" + dataset + "_" +
-           mrpt::typemeta::TEnumType<Algorithm>::value2name(a) + ".txt";
+           mrpt::typemeta::TEnumType<Algorithm>::value2name(a) +
+           (preset == Preset::Paper ? "-Paper" : "") + ".txt";
 }
 
 void writeGolden(const std::string& path, const Golden& g)
@@ -82,10 +83,11 @@ Golden readGolden(const std::string& path)
     return g;
 }
 
-Golden run(const Rawlog& log, Algorithm a, bool ids)
+Golden run(const Rawlog& log, Algorithm a, Preset preset, bool ids)
 {
     SlamConfig c;
     c.slam.algorithm = a;
+    c.slam.applyPreset(preset);
     c.slam.use_landmark_ids = ids;
     c.run.random_seed = 7;
     const SlamResult r = runSlam(c, log, {});
@@ -99,12 +101,16 @@ void checkGolden(const std::string& rawlog, const std::string& dataset, bool ids
 {
     const Rawlog log = readRawlog(rawlog);
     const bool update = std::getenv("ACSLAM_UPDATE_GOLDEN") != nullptr;
-    for (Algorithm a :
-         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    // ACSLAM's Paper preset is the ACSLAM of the records made before the accuracy work.
+    for (const auto& [a, preset] : {std::pair{Algorithm::FastSLAM1, Preset::None},
+                                    {Algorithm::FastSLAM2, Preset::None},
+                                    {Algorithm::CESLAM, Preset::None},
+                                    {Algorithm::ACSLAM, Preset::None},
+                                    {Algorithm::ACSLAM, Preset::Paper}})
     {
-        const std::string path = goldenPath(dataset, a);
+        const std::string path = goldenPath(dataset, a, preset);
         INFO(path);
-        const Golden now = run(log, a, ids);
+        const Golden now = run(log, a, preset, ids);
         if (update) writeGolden(path, now);
         const Golden ref = readGolden(path);
         REQUIRE(ref.path.size() == now.path.size());

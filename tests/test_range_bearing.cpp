@@ -143,6 +143,40 @@ TEST_CASE("Gaussian log-likelihood of a 2-vector", "[range_bearing]")
     CHECK(ll.logLik == Approx(-0.5 * d2 - std::log(2 * M_PI) - 0.5 * std::log(7.0)));
 }
 
+TEST_CASE("Student-t log-likelihood: closed form, Gaussian limit, heavier tails", "[range_bearing]")
+{
+    Matrix2 S;
+    S << 0.04, 0.01, 0.01, 0.09;
+    const Vector2 nu(0.1, -0.2);
+    const GaussianLogLik g = gaussianLogLik2(nu, S);
+    const double d2 = g.mahalanobis2, dof = 4;
+    // Bivariate t: Gamma((v+2)/2) / (Gamma(v/2) v pi |S|^1/2) (1 + d2/v)^-(v+2)/2; for v = 4:
+    // Gamma(3) / Gamma(2) = 2.
+    const double closed = std::log(2.0 / (dof * M_PI * std::sqrt(S.determinant()))) -
+                          0.5 * (dof + 2) * std::log(1 + d2 / dof);
+    CHECK(robustLogLik(g, dof) == Approx(closed).epsilon(1e-12));
+    CHECK(robustLogLik(g, 0) == g.logLik);  // 0: the Gaussian itself
+    CHECK(robustLogLik(g, 1e7) == Approx(g.logLik).epsilon(1e-5));
+    // A 20-sigma innovation: the Gaussian gives ~ -200 nats, the t only a few tens less
+    // than at the centre.
+    const GaussianLogLik far = gaussianLogLik2(20 * Vector2(std::sqrt(S(0, 0)), 0), S);
+    const GaussianLogLik centre = gaussianLogLik2(Vector2::Zero(), S);
+    CHECK(centre.logLik - far.logLik > 150);
+    CHECK(robustLogLik(centre, dof) - robustLogLik(far, dof) < 20);
+}
+
+TEST_CASE("range noise that grows with range", "[range_bearing]")
+{
+    const RangeBearingNoise noise{0.02, 0.05, mrpt::DEG2RAD(0.5)};
+    CHECK(noise.rangeSigma(0) == Approx(0.02));
+    CHECK(noise.rangeSigma(4) == Approx(0.22));
+    const Matrix2 R = noise.covariance(4);
+    CHECK(R(0, 0) == Approx(0.22 * 0.22));
+    CHECK(R(1, 1) == Approx(mrpt::square(mrpt::DEG2RAD(0.5))));
+    CHECK(R(0, 1) == 0);
+    CHECK(R(1, 0) == 0);
+}
+
 TEST_CASE("checkMeasurement rejects each kind of invalid measurement")
 {
     SensorLimits l;

@@ -113,13 +113,15 @@ FastSlamPdf makePdf(Algorithm a, const std::vector<double>& logW)
 }
 }  // namespace
 
-TEST_CASE("ACSLAM resampling: new count from the ESS rule, weights reset", "[resampling]")
+TEST_CASE("ACSLAM resampling, Paper preset: every step to the ESS rule's count by tournament",
+          "[resampling]")
 {
     CParticleFilter::TParticleFilterOptions pf;
     pf.adaptiveSampleSize = true;
     SECTION("equal weights shrink to min_particles")
     {
         FastSlamPdf pdf = makePdf(Algorithm::ACSLAM, std::vector<double>(16, -4.0));
+        pdf.options.applyPreset(Preset::Paper);
         pdf.resample(pf);
         CHECK(pdf.particlesCount() == pdf.options.min_particles);
         for (const auto& p : pdf.m_particles) CHECK(p.log_w == 0);
@@ -129,6 +131,7 @@ TEST_CASE("ACSLAM resampling: new count from the ESS rule, weights reset", "[res
         std::vector<double> logW(12, -1e6);
         logW[5] = 0;
         FastSlamPdf pdf = makePdf(Algorithm::ACSLAM, logW);
+        pdf.options.applyPreset(Preset::Paper);
         pdf.options.tournament_size = 12;
         pdf.resample(pf);
         CHECK(pdf.particlesCount() == pdf.options.max_particles);
@@ -139,6 +142,49 @@ TEST_CASE("ACSLAM resampling: new count from the ESS rule, weights reset", "[res
         }
         CHECK(effectiveSampleSize(pdf.logWeights()) == Approx(pdf.options.max_particles));
     }
+}
+
+TEST_CASE(
+    "ACSLAM resampling by default: when ESS < BETA M, to the ESS rule's count, in "
+    "proportion to the weights",
+    "[resampling]")
+{
+    CParticleFilter::TParticleFilterOptions pf;
+    pf.adaptiveSampleSize = true;
+    pf.BETA = 0.5;
+    pf.resamplingMethod = CParticleFilter::prSystematic;
+    // Equal weights: ESS = M, nothing to resample on, the count stays.
+    FastSlamPdf keep = makePdf(Algorithm::ACSLAM, std::vector<double>(16, -4.0));
+    keep.resample(pf);
+    CHECK(keep.particlesCount() == 16);
+    CHECK(keep.m_particles[3].log_w == -4.0);
+    // Weights 3:1 over 12 particles: cv^2 = 0.25, ESS = 9.6 >= 0.5 * 12: kept.
+    std::vector<double> logW(12, 0.0);
+    for (size_t i = 0; i < 6; i++) logW[i] = std::log(3.0);
+    FastSlamPdf mild = makePdf(Algorithm::ACSLAM, logW);
+    mild.resample(pf);
+    CHECK(mild.particlesCount() == 12);
+    // One heavy particle (ESS = 1): max_particles copies of it, systematic, weights reset.
+    std::vector<double> heavy(12, -1e6);
+    heavy[5] = 0;
+    FastSlamPdf grow = makePdf(Algorithm::ACSLAM, heavy);
+    grow.resample(pf);
+    REQUIRE(grow.particlesCount() == grow.options.max_particles);
+    for (const auto& p : grow.m_particles)
+    {
+        CHECK(p.log_w == 0);
+        CHECK(p.d.pose.x == 5);
+    }
+    // Two equal heavy particles of 16 (ESS = 2): the rule gives 20 - 10 * 1/15 -> 19, split
+    // between the two as systematic resampling does (floor or ceil of 19/2 each).
+    std::vector<double> two(16, -1e6);
+    two[2] = two[9] = 0;
+    FastSlamPdf split = makePdf(Algorithm::ACSLAM, two);
+    split.resample(pf);
+    REQUIRE(split.particlesCount() == 19);
+    size_t copies2 = 0;
+    for (const auto& p : split.m_particles) copies2 += p.d.pose.x == 2;
+    CHECK((copies2 == 9 || copies2 == 10));
 }
 
 TEST_CASE("fixed-count resampling: only when ESS < BETA M, weights reset", "[resampling]")

@@ -311,6 +311,44 @@ TEST_CASE(
     CHECK(sumRange2 / clutter == Approx((0.01 + 64) / 2).epsilon(0.08));
 }
 
+TEST_CASE("range noise grows with range as std_range + std_range_per_m * r", "[simulator]")
+{
+    // Poles at every range the sensor covers; the noise-free run gives the true ranges.
+    const std::string world =
+        "landmark_boxes = 1 -3 9 3 60\ncommands = forward 0.05 x200\nmax_range = 10\n"
+        "field_of_view_deg = 180\nlaser = false\nboundary_walls = false\n";
+    const Dataset truth = Simulator(noiseFree(world)).run();
+    const SimulatorOptions o =
+        noiseFree(world + "std_range = 0.01\nstd_range_per_m = 0.04\nrandom_seed = 3\n");
+    const Dataset noisy = Simulator(o).run();
+    REQUIRE(truth.steps.size() == noisy.steps.size());
+    // Normalized errors (z - r) / (0.01 + 0.04 r): unit variance at near and far ranges alike.
+    double near2 = 0, far2 = 0;
+    size_t nNear = 0, nFar = 0;
+    for (size_t k = 0; k < truth.steps.size(); k++)
+    {
+        const auto a =
+            truth.steps[k].frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+        const auto b =
+            noisy.steps[k].frame->getObservationByClass<mrpt::obs::CObservationBearingRange>();
+        REQUIRE(a->sensedData.size() == b->sensedData.size());
+        CHECK(b->validCovariances);
+        for (size_t i = 0; i < a->sensedData.size(); i++)
+        {
+            const double r = a->sensedData[i].range, sigma = 0.01 + 0.04 * r;
+            const double e = (b->sensedData[i].range - r) / sigma;
+            CHECK(b->sensedData[i].covariance(0, 0) == Approx(sigma * sigma));
+            (r < 4 ? near2 : far2) += e * e;
+            (r < 4 ? nNear : nFar)++;
+        }
+    }
+    REQUIRE(nNear > 500);
+    REQUIRE(nFar > 500);
+    // The variance of n unit normals has a standard error of sqrt(2 / n): 4 of them.
+    CHECK(near2 / nNear == Approx(1.0).margin(4 * std::sqrt(2.0 / nNear)));
+    CHECK(far2 / nFar == Approx(1.0).margin(4 * std::sqrt(2.0 / nFar)));
+}
+
 TEST_CASE("soak: reports at the given period with a bounded map and an open path is an error",
           "[simulator][soak]")
 {

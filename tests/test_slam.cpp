@@ -154,6 +154,26 @@ TEST_CASE("acslam-cli run writes every output", "[cli]")
     CHECK(contains(slurp(dir + "/out/landmarks.txt"), "% x y cov_xx cov_xy cov_yy"));
 }
 
+TEST_CASE("acslam-cli run --set overrides INI keys, and a malformed one is an error", "[cli]")
+{
+    requireDemoDataset();
+    const std::string dir = tempDir("cli_set");
+    const std::string ini = std::string(ACSLAM_SOURCE_DIR) + "/ini/ACSLAM-kf-slam-demo.ini";
+    std::string err;
+    REQUIRE(cli({"run", "--ini", ini, "--set", "FastSLAM.algorithm FastSLAM2", "--set",
+                 "PF_options.sampleSize 5", "--out", dir + "/out"},
+                err) == 0);
+    const std::string metrics = slurp(dir + "/out/metrics.json");
+    CHECK(contains(metrics, "\"algorithm\": \"FastSLAM2\""));
+    CHECK(contains(metrics, "\"mean_particles\": 5"));
+    CHECK(cli({"run", "--ini", ini, "--set", "FastSLAM.algorithm", "--out", dir + "/bad"}, err) ==
+          1);
+    CHECK(contains(err, "--set 'FastSLAM.algorithm'"));
+    CHECK(cli({"run", "--ini", ini, "--set", "FastSLAM.no_such_key 1", "--out", dir + "/bad"},
+              err) == 1);
+    CHECK(contains(err, "no_such_key"));
+}
+
 TEST_CASE("acslam-cli: bad input is a one-line error and exit code 1", "[cli][bad-input]")
 {
     const std::string dir = tempDir("cli_bad");
@@ -371,7 +391,7 @@ TEST_CASE("a step where every particle's likelihood underflows recovers and is c
         INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
         FastSlamPdf pdf(10);
         pdf.options.algorithm = a;
-        pdf.options.use_landmark_ids = true;  // no gate: the far-off measurement is associated
+        pdf.options.use_landmark_ids = true;  // known_id_gate 0: the far-off one is applied
         mrpt::bayes::CParticleFilter pf;
         pf.m_options.adaptiveSampleSize = true;
         const auto move = odometry(0.1, 0, 0);
@@ -385,6 +405,81 @@ TEST_CASE("a step where every particle's likelihood underflows recovers and is c
         for (const double w : pdf.logWeights()) CHECK(std::isfinite(w));
         const TPose2D p = pdf.weightedMeanPose();
         CHECK((std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi)));
+    }
+}
+
+TEST_CASE("std_range_per_m: the range variance grows with the measured range", "[slam]")
+{
+    FastSlamPdf pdf(1);
+    const auto sf = measurementFrame({{1.0f, 0.0f, -1}, {5.0f, 0.0f, -1}});
+    pdf.options.std_range_per_m = 0.05;  // the observation's own sigma is 0.01 m
+    const auto m = pdf.measurementsOf(*sf);
+    REQUIRE(m.size() == 2);
+    CHECK(m[0].R(0, 0) == Approx(mrpt::square(0.01 + 0.05 * 1.0)).epsilon(1e-6));
+    CHECK(m[1].R(0, 0) == Approx(mrpt::square(0.01 + 0.05 * 5.0)).epsilon(1e-6));
+    pdf.options.std_range = 0.1;  // an override of the base sigma too
+    CHECK(pdf.measurementsOf(*sf)[1].R(0, 0) == Approx(mrpt::square(0.1 + 0.25)));
+}
+
+TEST_CASE("powFactor raises each step's likelihood to that power in the weights", "[slam]")
+{
+    std::vector<double> logW[2];
+    for (int k = 0; k < 2; k++)
+    {
+        FastSlamPdf pdf(8);
+        pdf.options.algorithm = Algorithm::FastSLAM2;
+        pdf.setSeed(4);
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        pf.m_options.BETA = 0;  // never resample: the weights accumulate
+        pf.m_options.powFactor = k == 0 ? 1.0 : 0.5;
+        const auto move = odometry(0.1, 0, 0);
+        pf.executeOn(pdf, move.get(),
+                     measurementFrame({{2.0f, 0.1f, -1}, {3.0f, -0.4f, -1}}).get());
+        pf.executeOn(pdf, move.get(),
+                     measurementFrame({{1.9f, 0.1f, -1}, {2.9f, -0.4f, -1}}).get());
+        logW[k] = pdf.logWeights();
+    }
+    REQUIRE(logW[0].size() == logW[1].size());
+    for (size_t i = 0; i < logW[0].size(); i++) CHECK(logW[1][i] == Approx(0.5 * logW[0][i]));
+}
+
+TEST_CASE("known IDs: an innovation beyond known_id_gate is an outlier, weighed but not applied",
+          "[slam]")
+{
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        for (const double gate : {0.0, 10.0})
+        {
+            INFO("known_id_gate " << gate);
+            FastSlamPdf pdf(10);
+            pdf.options.algorithm = a;
+            pdf.options.use_landmark_ids = true;
+            pdf.options.known_id_gate = gate;
+            pdf.setSeed(1);
+            mrpt::bayes::CParticleFilter pf;
+            pf.m_options.adaptiveSampleSize = true;
+            const auto still = odometry(0, 0, 0);
+            pf.executeOn(pdf, still.get(), measurementFrame({{2.0f, 0.0f, 7}}).get());
+            std::vector<Vector2> before;
+            for (const auto& p : pdf.m_particles) before.push_back(p.d.landmarks[0].mean);
+            // Landmark 7 seen 0.5 rad away from where it is: ~50 sigma of the bearing noise.
+            // (Equal weights after the first step: no resampling, the particles keep their
+            // places.)
+            pf.executeOn(pdf, still.get(), measurementFrame({{2.0f, 0.5f, 7}}).get());
+            const bool gated = gate > 0;
+            CHECK(pdf.outlierMeasurements() == Approx(gated ? 1.0 : 0.0));
+            REQUIRE(pdf.m_particles.size() == before.size());
+            for (size_t i = 0; i < before.size(); i++)
+            {
+                const auto& p = pdf.m_particles[i];
+                // Not applied: the landmark stays put; applied: it moves towards the reading.
+                CHECK(((p.d.landmarks[0].mean - before[i]).norm() < 1e-12) == gated);
+                CHECK(std::isfinite(p.log_w));
+            }
+        }
     }
 }
 

@@ -71,11 +71,21 @@ MethodSpec parseMethod(const std::string& token)
     MethodSpec m;
     m.label = token;
     const auto at = token.find('@');
-    m.name = token.substr(0, at);
+    const std::string head = token.substr(0, at);
+    const auto colon = head.find(':');
+    m.name = head.substr(0, colon);
     const auto bad = [&](const std::string& why)
     { throw std::invalid_argument("INI [Compare] methods: '" + token + "': " + why); };
     if (!isAlgorithm(m.name) && m.name != "MRPT_EKF" && m.name != "MRPT_RBPF")
         bad("unknown method (FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF)");
+    if (colon != std::string::npos)
+    {
+        Preset preset = Preset::None;
+        if (!isAlgorithm(m.name) ||
+            !mrpt::typemeta::TEnumType<Preset>::getBimap().inverse(head.substr(colon + 1), preset))
+            bad("a preset (':Paper') follows one of acslam's algorithms");
+        m.preset = preset;
+    }
     if (at == std::string::npos) return m;
     const std::string p = token.substr(at + 1);
     if (m.name == "ACSLAM" || m.name == "MRPT_EKF")
@@ -513,6 +523,7 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
             {
                 c.run.method = Method::FastSLAM;
                 mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(m.name, c.slam.algorithm);
+                if (m.preset) c.slam.applyPreset(*m.preset);
                 if (m.particles) c.pf.sampleSize = m.particles;
                 if (m.particlesFromAcslam)
                     c.pf.sampleSize =

@@ -52,7 +52,6 @@ void FastSlamPdf::reset(size_t numParticles)
     m_underflowSteps = 0;
     m_prunedLandmarks = 0;
     m_outliers = 0;
-    m_weighed = false;
 }
 
 void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
@@ -443,6 +442,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     PoseGaussian pose;
     pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
 
+    double stepLogLik = 0;  // the log-likelihood of this step's measurements
     switch (options.algorithm)
     {
         case Algorithm::FastSLAM1:
@@ -453,16 +453,16 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 const Association a = associate(scratch, p, p.pose, nullptr, nullptr, m, false);
                 if (a.outlier)
                 {  // weighed, but not applied
-                    logW += weightOf(a);
+                    stepLogLik += weightOf(a);
                     continue;
                 }
                 if (a.index < 0)
                 {
                     addLandmark(p, p.pose, m, scratch);
-                    logW += newLandmarkLogWeight(m);
+                    stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += weightOf(a);
+                stepLogLik += weightOf(a);
                 p.landmarks.modify(a.index,
                                    [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
                 markSeen(p, a.index, scratch);
@@ -482,16 +482,16 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     associate(scratch, p, pose.mean, &pose.cov, nullptr, m, false);
                 if (a.outlier)
                 {  // weighed, but not applied
-                    logW += weightOf(a);
+                    stepLogLik += weightOf(a);
                     continue;
                 }
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
-                    logW += newLandmarkLogWeight(m);
+                    stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += weightOf(a);
+                stepLogLik += weightOf(a);
                 correctPose(pose, a.pred, a.Q, m.z);
             }
             p.pose = sampleGaussian(pose, rng);
@@ -512,22 +512,22 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             pose.mean = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(
-                    scratch, p, pose.mean,
-                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, nullptr, m,
-                    true);
+                const Association a =
+                    associate(scratch, p, pose.mean,
+                              options.pose_uncertainty_in_association ? &pose.cov : nullptr,
+                              nullptr, m, true);
                 if (a.outlier)
                 {  // weighed, but not applied
-                    logW += weightOf(a);
+                    stepLogLik += weightOf(a);
                     continue;
                 }
                 if (a.index < 0)
                 {
                     addLandmark(p, pose.mean, m, scratch);
-                    logW += newLandmarkLogWeight(m);
+                    stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                logW += weightOf(a);  // eq. 3, at the pose before this correction
+                stepLogLik += weightOf(a);  // eq. 3, at the pose before this correction
                 correctPose(pose, a.pred, a.Q, m.z);
                 updateLandmarkAt(p, a.index, pose.mean, m, scratch);
             }
@@ -536,6 +536,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             break;
         }
     }
+    logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
     if (options.landmark_existence)
         scratch.prunedTotal += updateExistence(p, views, before, scratch);
 }
@@ -563,21 +564,20 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
 {
     const std::vector<double> logW = logWeights();
     const double ess = effectiveSampleSize(logW);
-    std::vector<size_t> indices;
-    if (options.algorithm == Algorithm::ACSLAM)
-    {
-        const size_t n =
-            particleCountFromEss(ess, logW.size(), options.min_particles, options.max_particles);
-        indices = tournamentSelection(logW, n, options.tournament_size, m_rng);
-    }
-    else
-    {
-        if (ess >= pfOpts.BETA * logW.size()) return;
-        indices = proportionalResampling(pfOpts.resamplingMethod, logW, logW.size(), m_rng);
-    }
+    const size_t M = logW.size();
+    if (options.resampling_schedule == ResamplingSchedule::WhenEssLow && ess >= pfOpts.BETA * M)
+        return;
+    // ACSLAM: the ESS rule sets the next generation's count; the others keep theirs.
+    const size_t n =
+        options.algorithm == Algorithm::ACSLAM
+            ? particleCountFromEss(ess, M, options.min_particles, options.max_particles)
+            : M;
+    const std::vector<size_t> indices =
+        options.resampling_selection == ResamplingSelection::Tournament
+            ? tournamentSelection(logW, n, options.tournament_size, m_rng)
+            : proportionalResampling(pfOpts.resamplingMethod, logW, n, m_rng);
     performSubstitution(indices);
     for (auto& p : m_particles) p.log_w = 0;
-    m_weighed = false;
 }
 
 void FastSlamPdf::prediction_and_update_pfStandardProposal(
@@ -589,9 +589,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             "[PF_options] adaptiveSampleSize must be true: acslam's PDF resamples itself "
             "(MRPT 2.5.8's resampling leaves stale weights)");
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
-    // Weights unchanged since the last resampling hold nothing to select on: resampling them
-    // again would only lose particles at random (ACSLAM's tournament in a gap of odometry).
-    if (m_steps > 0 && m_weighed) resample(pfOpts);
+    if (m_steps > 0) resample(pfOpts);
+    m_powFactor = pfOpts.powFactor;
 
     auto odometry = action ? action->getBestMovementEstimation() : nullptr;
     // MRPT ranks odometry by the determinant of its covariance and returns none when that is
@@ -651,7 +650,6 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         for (const auto& e : errors)
             if (e) std::rethrow_exception(e);
     }
-    if (!measurements.empty()) m_weighed = true;
     recoverFromUnderflow(logWBefore);
     for (Scratch& sc : m_scratch)
     {

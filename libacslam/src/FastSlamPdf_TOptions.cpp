@@ -13,6 +13,9 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
 {
     using namespace detail;
     algorithm = readEnum(c, s, "algorithm", algorithm);
+    applyPreset(readEnum(c, s, "preset", preset));
+    resampling_schedule = readEnum(c, s, "resampling_schedule", resampling_schedule);
+    resampling_selection = readEnum(c, s, "resampling_selection", resampling_selection);
     use_landmark_ids = readBool(c, s, "use_landmark_ids", use_landmark_ids);
     association_threshold_type =
         readEnum(c, s, "association_threshold_type", association_threshold_type);
@@ -74,6 +77,16 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
                mrpt::RAD2DEG(field_of_view), "must be in [0, 360]");
 }
 
+void FastSlamPdf::TOptions::applyPreset(Preset p)
+{
+    preset = p;
+    if (p == Preset::Paper)
+    {
+        resampling_schedule = ResamplingSchedule::EveryStep;
+        resampling_selection = ResamplingSelection::Tournament;
+    }
+}
+
 void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                              const std::string& s) const
 {
@@ -97,10 +110,19 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association,
              "CESLAM/ACSLAM: true: S = H_x Sigma_x H_x^T + H_m P H_m^T + R for association and "
              "weight; false: eq. 4 as printed (no pose term)");
+    writeKey(c, s, "preset", preset,
+             "None | Paper (ACSLAM as the paper has it: resampling_schedule = EveryStep, "
+             "resampling_selection = Tournament); applied first, the keys below override it");
+    writeKey(c, s, "resampling_schedule", resampling_schedule,
+             "WhenEssLow (resample when ESS < [PF_options] BETA * M) | EveryStep (after every "
+             "step with measurements, as the paper's ACSLAM)");
+    writeKey(c, s, "resampling_selection", resampling_selection,
+             "Proportional ([PF_options] resamplingMethod) | Tournament (the heaviest of "
+             "tournament_size drawn particles, as the paper's ACSLAM)");
     writeKey(c, s, "min_particles", min_particles, "ACSLAM: fewest particles");
     writeKey(c, s, "max_particles", max_particles, "ACSLAM: most particles");
     writeKey(c, s, "tournament_size", tournament_size,
-             "ACSLAM: particles per tournament (k); the heaviest of k wins");
+             "Tournament: particles per tournament (k); the heaviest of k wins");
     writeKey(c, s, "num_threads", num_threads,
              "0: one thread, one random stream (earlier versions' results); N >= 1: N threads, "
              "a stream per particle, same results for every N");

@@ -237,6 +237,8 @@ void SimulatorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c
     readPose(c, s, "sensor", sensor_pose);
     std_range = readDouble(c, s, "std_range", std_range);
     requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
+    std_range_per_m = readDouble(c, s, "std_range_per_m", std_range_per_m);
+    requireKey(std_range_per_m >= 0, s, "std_range_per_m", std_range_per_m, "must be >= 0");
     std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
     requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
     min_range = readDouble(c, s, "min_range", min_range);
@@ -323,6 +325,8 @@ void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     odometry.saveToConfigFile(c, s);
     writePose(c, s, "sensor", sensor_pose, "landmark sensor");
     writeKey(c, s, "std_range", std_range, "landmark range noise std [m]");
+    writeKey(c, s, "std_range_per_m", std_range_per_m,
+             "growth of the range noise std with range [m/m]: std_range + std_range_per_m * r");
     writeDegrees(c, s, "std_bearing_deg", std_bearing, "landmark bearing noise std [deg]");
     writeKey(c, s, "min_range", min_range, "landmark sensor minimum range [m]");
     writeKey(c, s, "max_range", max_range, "landmark sensor maximum range [m]");
@@ -457,7 +461,8 @@ CObservationBearingRange::Ptr Simulator::observeLandmarks(const TPose2D& x,
         mrpt::poses::CPose3D(o.sensor_pose.x, o.sensor_pose.y, 0, o.sensor_pose.phi, 0, 0);
     obs->sensor_std_range = static_cast<float>(o.std_range);
     obs->sensor_std_yaw = static_cast<float>(o.std_bearing);
-    obs->validCovariances = false;
+    const RangeBearingNoise noise{o.std_range, o.std_range_per_m, o.std_bearing};
+    obs->validCovariances = o.std_range_per_m > 0;  // else sensor_std_range says it all
     const TPose2D s = compose(x, o.sensor_pose);
     const Vector2 origin(s.x, s.y);
     for (size_t i = 0; i < m_landmarks.size(); i++)
@@ -476,8 +481,16 @@ CObservationBearingRange::Ptr Simulator::observeLandmarks(const TPose2D& x,
             if (hidden) continue;
         }
         CObservationBearingRange::TMeasurement m;
-        m.range = static_cast<float>(std::max(1e-3, z[0] + gaussian(rng, o.std_range)));
+        const double sigmaRange = noise.rangeSigma(z[0]);
+        m.range = static_cast<float>(std::max(1e-3, z[0] + gaussian(rng, sigmaRange)));
         m.yaw = static_cast<float>(wrapAngle(z[1] + gaussian(rng, o.std_bearing)));
+        if (obs->validCovariances)
+        {
+            const Matrix2 R = noise.covariance(z[0]);  // range, yaw; pitch stays 0 (2D)
+            m.covariance.setZero();
+            for (int i = 0; i < 2; i++)
+                for (int j = 0; j < 2; j++) m.covariance(i, j) = R(i, j);
+        }
         m.pitch = 0;
         m.landmarkID = o.hide_landmark_ids ? -1 : static_cast<int32_t>(i + 1);
         obs->sensedData.push_back(m);

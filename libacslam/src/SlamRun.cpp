@@ -46,6 +46,7 @@ void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
     o.resamplingMethod = readEnum(c, s, "resamplingMethod", o.resamplingMethod);
     o.adaptiveSampleSize = readBool(c, s, "adaptiveSampleSize", o.adaptiveSampleSize);
     o.BETA = readDouble(c, s, "BETA", o.BETA);
+    o.powFactor = readDouble(c, s, "powFactor", o.powFactor);
     o.sampleSize = readUnsigned(c, s, "sampleSize", o.sampleSize);
     requireKey(o.PF_algorithm == CParticleFilter::pfStandardProposal ||
                    o.PF_algorithm == CParticleFilter::pfOptimalProposal,
@@ -58,6 +59,8 @@ void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
                "must be true: acslam's PDF resamples itself (MRPT 2.5.8's resampling leaves "
                "stale weights)");
     requireKey(o.BETA >= 0 && o.BETA <= 1, s, "BETA", o.BETA, "must be in [0, 1]");
+    requireKey(o.powFactor > 0 && o.powFactor <= 1, s, "powFactor", o.powFactor,
+               "must be in (0, 1]");
     requireKey(o.sampleSize >= 1, s, "sampleSize", o.sampleSize, "must be >= 1");
 }
 
@@ -204,6 +207,9 @@ void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
                  "must be true: the PDF resamples itself");
         writeKey(c, s, "BETA", pf.BETA,
                  "all but ACSLAM resample when ESS < BETA * M (ACSLAM: every step)");
+        writeKey(c, s, "powFactor", pf.powFactor,
+                 "each step's measurement likelihood enters the weights raised to this power, "
+                 "in (0, 1] (1: as is)");
         writeKey(c, s, "sampleSize", pf.sampleSize,
                  "particles (ACSLAM: the initial count, within min/max_particles)");
     }

@@ -8,22 +8,28 @@
 
 #include <acslam/SlamRun.h>
 
+#include <acslam/FastSlamPdf.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <array>
 #include <iosfwd>
 #include <map>
+
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace acslam
 {
-/** One method of a comparison: `NAME` or `NAME@N` (N particles) or `NAME@ACSLAM` (the mean
- * particle count of ACSLAM's run on the same dataset and seed, rounded, as the paper did). */
+/** One method of a comparison: `NAME`, optionally `:PRESET` (a [FastSLAM] preset, e.g.
+ * `ACSLAM:Paper`), then optionally `@N` (N particles) or `@ACSLAM` (the mean particle count of
+ * the run of the closest ACSLAM method listed before it, same dataset and seed, rounded, as
+ * the paper did). */
 struct MethodSpec
 {
-    std::string label;       //!< as written, e.g. "FastSLAM2@ACSLAM"
-    std::string name;        //!< FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF
-    unsigned particles = 0;  //!< 0: the dataset INI's count
+    std::string label;  //!< as written, e.g. "FastSLAM2@ACSLAM"
+    std::string name;   //!< FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF
+    std::optional<Preset> preset;  //!< applied over the dataset INI's [FastSLAM] options
+    unsigned particles = 0;        //!< 0: the dataset INI's count
     bool particlesFromAcslam = false;
 };
 

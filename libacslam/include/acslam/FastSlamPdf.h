@@ -45,6 +45,29 @@ enum class CorrectedPose
     Sample  //!< the particle draws its pose from the corrected Gaussian
 };
 
+/** When a step's weights lead to resampling (at the start of the next step). */
+enum class ResamplingSchedule
+{
+    WhenEssLow,  //!< when ESS < [PF_options] BETA * M
+    EveryStep    //!< after every step (the paper's ACSLAM)
+};
+
+/** How the particles of the next generation are drawn. */
+enum class ResamplingSelection
+{
+    Proportional,  //!< in proportion to the weights, by [PF_options] resamplingMethod
+    Tournament     //!< the heaviest of tournament_size uniformly drawn particles, each time
+};
+
+/** Named sets of defaults, applied before the other [FastSLAM] keys (which override them). */
+enum class Preset
+{
+    None,  //!< acslam's defaults
+    /** ACSLAM as the paper describes it (and as acslam ran it before the accuracy work):
+     * resampling_schedule = EveryStep, resampling_selection = Tournament. */
+    Paper
+};
+
 /** One particle's state: robot pose and its own landmark map (copy-on-write: copying a
  * particle shares the map's chunks until one of the copies writes to them). */
 struct FastSlamParticle
@@ -87,6 +110,9 @@ public:
                                 const std::string& s) override;
         void saveToConfigFile(mrpt::config::CConfigFileBase& c,
                               const std::string& s) const override;
+        /** Sets `preset` and the defaults it names (loadFromConfigFile() applies the INI's
+         * preset first, then the other keys). */
+        void applyPreset(Preset p);
 
         Algorithm algorithm = Algorithm::ACSLAM;
 
@@ -112,10 +138,17 @@ public:
          * as printed, landmark and sensor noise only. */
         bool pose_uncertainty_in_association = true;
 
+        /** Applied first when loading: a named set of the defaults below. */
+        Preset preset = Preset::None;
+
+        // Resampling (every algorithm)
+        ResamplingSchedule resampling_schedule = ResamplingSchedule::WhenEssLow;
+        ResamplingSelection resampling_selection = ResamplingSelection::Proportional;
+
         // ACSLAM
         unsigned min_particles = 10;   //!< lower bound of the particle count
         unsigned max_particles = 20;   //!< upper bound of the particle count
-        unsigned tournament_size = 2;  //!< k: particles drawn per tournament
+        unsigned tournament_size = 2;  //!< Tournament: particles drawn per tournament (k)
 
         /** 0: every particle in this thread from one random stream (as in all earlier
          * versions). N >= 1: N threads across particles, one random stream per particle slot,
@@ -140,7 +173,7 @@ public:
         double likelihood_dof = 0;
 
         // Sensor model overrides (0 or negative: take the value of each observation)
-        double std_range = 0;                 //!< range noise, 1-sigma [m]
+        double std_range = 0;  //!< range noise, 1-sigma [m]
         /** > 0: the range sigma grows with the measured range r: std_range (or the
          * observation's sensor_std_range) + std_range_per_m * r, replacing the range variance
          * of per-measurement covariances [m/m]. */
@@ -294,7 +327,8 @@ private:
     size_t m_underflowSteps = 0;
     size_t m_prunedLandmarks = 0;
     double m_outliers = 0;
-    bool m_weighed = false;  //!< a step with measurements changed the weights since resampling
+    double m_powFactor = 1;  //!< [PF_options] powFactor of the current step  //!< a step with
+                             //!< measurements changed the weights since resampling
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;
@@ -327,6 +361,21 @@ MRPT_ENUM_TYPE_END()
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::ThresholdType)
 MRPT_FILL_ENUM_CUSTOM_NAME(ThresholdType::Mahalanobis, "Mahalanobis");
 MRPT_FILL_ENUM_CUSTOM_NAME(ThresholdType::LogLikelihood, "LogLikelihood");
+MRPT_ENUM_TYPE_END()
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::ResamplingSchedule)
+MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSchedule::WhenEssLow, "WhenEssLow");
+MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSchedule::EveryStep, "EveryStep");
+MRPT_ENUM_TYPE_END()
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::ResamplingSelection)
+MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSelection::Proportional, "Proportional");
+MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSelection::Tournament, "Tournament");
+MRPT_ENUM_TYPE_END()
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Preset)
+MRPT_FILL_ENUM_CUSTOM_NAME(Preset::None, "None");
+MRPT_FILL_ENUM_CUSTOM_NAME(Preset::Paper, "Paper");
 MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::CorrectedPose)

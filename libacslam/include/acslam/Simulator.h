@@ -85,8 +85,12 @@ struct SimulatorOptions : public mrpt::config::CLoadableOptions
     MotionModelOptions odometry;
 
     // Landmark sensor.
-    TPose2D sensor_pose{0, 0, 0};              //!< on the robot [m, m, rad]
-    double std_range = 0.05;                   //!< [m]
+    TPose2D sensor_pose{0, 0, 0};  //!< on the robot [m, m, rad]
+    double std_range = 0.05;       //!< [m]
+    /** Growth of the range sigma with the true range: std_range + std_range_per_m * r [m/m]
+     * (acslam::RangeBearingNoise, as the filter's option of the same name). With it, each
+     * measurement carries its covariance (validCovariances). */
+    double std_range_per_m = 0;
     double std_bearing = mrpt::DEG2RAD(0.5);   //!< [rad]
     double min_range = 0.1, max_range = 10.0;  //!< [m]
     double field_of_view = M_PI;               //!< [rad], centred ahead
