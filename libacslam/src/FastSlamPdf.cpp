@@ -34,6 +34,9 @@ struct FastSlamPdf::Association
     GaussianLogLik ll{-std::numeric_limits<double>::infinity(),
                       std::numeric_limits<double>::infinity()};
     bool outlier = false;  //!< known ID, but the innovation is beyond the gate: not applied
+    /** Unknown IDs: none accepted, but the nearest within new_landmark_threshold: neither
+     * associated nor a new landmark (not applied). */
+    bool ambiguous = false;
 };
 
 FastSlamPdf::FastSlamPdf(size_t numParticles)
@@ -90,8 +93,8 @@ TPose2D FastSlamPdf::weightedMeanPose() const
     for (const auto& p : m_particles)
     {
         const double w = std::exp(p.log_w - maxLogW);
-        sw += w, x += w * p.d.pose.x, y += w * p.d.pose.y;
-        c += w * std::cos(p.d.pose.phi), s += w * std::sin(p.d.pose.phi);
+        sw += w, x += w * p.d.mean.x, y += w * p.d.mean.y;
+        c += w * std::cos(p.d.mean.phi), s += w * std::sin(p.d.mean.phi);
     }
     return {x / sw, y / sw, std::atan2(s, c)};
 }
@@ -106,8 +109,8 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
     for (const auto& p : m_particles)
     {
         const double w = std::exp(p.log_w - maxLogW);
-        const Vector3 d(p.d.pose.x - mean.x, p.d.pose.y - mean.y,
-                        wrapAngle(p.d.pose.phi - mean.phi));
+        const Vector3 d(p.d.mean.x - mean.x, p.d.mean.y - mean.y,
+                        wrapAngle(p.d.mean.phi - mean.phi));
         sw += w;
         cov += w * d * d.transpose();
     }
@@ -241,6 +244,7 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
                     ? T * T
                     : -2 * T - 2 * std::log(2 * M_PI) - std::log(m.R.determinant());
     if (std::isnan(g2)) return false;
+    g2 = std::max(g2, mrpt::square(options.new_landmark_threshold));  // no-man's-land too
     const double g = std::sqrt(std::max(g2, 0.0));
     double Lxy = 0, C = 0, Spp = 0;
     if (poseCov)
@@ -274,6 +278,13 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
 {
     if (!gateCov) gateCov = poseCov;
     Association best;
+    double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
+    // Unknown IDs: no landmark accepted, but one within new_landmark_threshold: ambiguous.
+    const auto finish = [&]
+    {
+        best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
+        return best;
+    };
     const auto evaluate = [&](size_t i, bool gate)
     {
         const Landmark& lm = p.landmarks[i];
@@ -296,6 +307,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
             GaussianLogLik g = ll;
             if (gateCov != poseCov)
                 g = gaussianLogLik2(nu, Q + pred.H_x * (*gateCov) * pred.H_x.transpose());
+            nearest2 = std::min(nearest2, g.mahalanobis2);
             if (!accepted(g.logLik, g.mahalanobis2)) return;
         }
         if (ll.logLik > best.ll.logLik) best = {static_cast<int>(i), pred, Q, ll};
@@ -321,7 +333,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, gateCov, m, radius))
     {
         for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
-        return best;
+        return finish();
     }
     const TPose2D sw = compose(x, m.sensor);
     const double a = sw.phi + m.z[1];
@@ -330,7 +342,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     for (double& r : radius) r += pad;
     p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
     for (const uint32_t i : scratch.candidates) evaluate(i, true);  // ascending: ties as before
-    return best;
+    return finish();
 }
 
 void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
@@ -448,12 +460,18 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::FastSLAM1:
         {
             p.pose = compose(p.pose, motion.sample(rng));
+            p.mean = p.pose;
             for (const Measurement& m : measurements)
             {
                 const Association a = associate(scratch, p, p.pose, nullptr, nullptr, m, false);
                 if (a.outlier)
                 {  // weighed, but not applied
                     stepLogLik += weightOf(a);
+                    continue;
+                }
+                if (a.ambiguous)
+                {
+                    stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
                 if (a.index < 0)
@@ -485,6 +503,11 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += weightOf(a);
                     continue;
                 }
+                if (a.ambiguous)
+                {
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
@@ -495,6 +518,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 correctPose(pose, a.pred, a.Q, m.z);
             }
             p.pose = sampleGaussian(pose, rng);
+            p.mean = pose.mean;
             for (const auto& [index, m] : updates)
             {
                 if (index < 0)
@@ -521,6 +545,11 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += weightOf(a);
                     continue;
                 }
+                if (a.ambiguous)
+                {
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
                 if (a.index < 0)
                 {
                     addLandmark(p, pose.mean, m, scratch);
@@ -533,6 +562,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             }
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
                                                                    : sampleGaussian(pose, rng);
+            p.mean = pose.mean;
             break;
         }
     }

@@ -21,6 +21,9 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
         readEnum(c, s, "association_threshold_type", association_threshold_type);
     association_threshold = readDouble(c, s, "association_threshold", association_threshold);
     visibility_margin_sigma = readDouble(c, s, "visibility_margin_sigma", visibility_margin_sigma);
+    new_landmark_threshold = readDouble(c, s, "new_landmark_threshold", new_landmark_threshold);
+    requireKey(new_landmark_threshold >= 0, s, "new_landmark_threshold", new_landmark_threshold,
+               "must be >= 0");
     known_id_gate = readDouble(c, s, "known_id_gate", known_id_gate);
     requireKey(known_id_gate >= 0, s, "known_id_gate", known_id_gate, "must be >= 0 (0: no gate)");
     corrected_pose = readEnum(c, s, "corrected_pose", corrected_pose);
@@ -99,6 +102,10 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
              "log-likelihood [nats] (eq. 3, range in m, bearing in rad)");
     writeKey(c, s, "association_threshold", association_threshold,
              "a measurement joins its most likely landmark if within it, else starts a new one");
+    writeKey(c, s, "new_landmark_threshold", new_landmark_threshold,
+             "unknown IDs: a measurement no landmark accepts starts a new one only if its nearest "
+             "is beyond this Mahalanobis distance, else it is not applied [sigma]; <= "
+             "association_threshold: always");
     writeKey(c, s, "known_id_gate", known_id_gate,
              "known IDs: an innovation beyond this Mahalanobis distance is an outlier, weighed "
              "but not applied [sigma]; 0: no gate");

@@ -376,7 +376,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
                                      detail::innermostMessage(e));
         }
         StepRecord rec;
-        rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().pose
+        rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().mean
                                                                      : pdf.weightedMeanPose();
         rec.cpu_s = cpu() - t0;
         rec.time = stepTime(step, k);

@@ -49,7 +49,7 @@ void runSoak(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir
         const double t0 = detail::threadCpuSeconds();
         filter.pf.executeOn(pdf, k > 0 ? step.action.get() : nullptr, step.frame.get());
         cpu += detail::threadCpuSeconds() - t0;
-        const TPose2D est = pdf.bestParticle().pose;
+        const TPose2D est = pdf.bestParticle().mean;
         sumSq += std::pow(est.x - truth.x, 2) + std::pow(est.y - truth.y, 2);
         inWindow++;
         if ((k + 1) % every == 0 || k + 1 == steps)

@@ -73,6 +73,11 @@ enum class Preset
 struct FastSlamParticle
 {
     TPose2D pose{0, 0, 0};
+    /** The pose estimate: the mean of the Gaussian this step's pose was drawn from, given the
+     * particle's history and the step's measurements (FastSLAM 2.0's proposal, CESLAM and
+     * ACSLAM's eq. 5 correction), which the draw only adds noise to; FastSLAM 1.0 (whose
+     * weights select among the drawn poses): the pose itself. */
+    TPose2D mean{0, 0, 0};
     SharedLandmarkMap landmarks;
 };
 
@@ -122,6 +127,11 @@ public:
         /** Mahalanobis: largest accepted distance [sigma]; LogLikelihood: smallest accepted
          * log-likelihood [nats]. Also sets a new landmark's weight factor p0. */
         double association_threshold = 3.7;  // chi-square, 2 dof, 99.9 %
+        /** Unknown IDs: a measurement that no landmark accepts starts a new one only if its
+         * nearest landmark is beyond this Mahalanobis distance; in between it is ambiguous
+         * and not applied (Bailey's FastSLAM uses 2 and 5) [sigma]; <= association_threshold:
+         * no such band. */
+        double new_landmark_threshold = 0;
         /** Known IDs: a measurement whose innovation lies beyond this Mahalanobis distance
          * (under the algorithm's S) is an outlier: weighed, but neither corrects the pose nor
          * updates the landmark [sigma]; 0: no gate. */
@@ -217,11 +227,12 @@ public:
 
     /** Heaviest particle. */
     const FastSlamParticle& bestParticle() const;
-    /** Weighted mean pose (circular mean for the heading). */
+    /** Weighted mean of the particles' pose estimates (FastSlamParticle::mean; circular mean
+     * for the heading). */
     TPose2D weightedMeanPose() const;
-    /** Weighted covariance of the particle poses about weightedMeanPose() (heading deviations
-     * wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i d_i
-     * d_i^T [m^2, rad^2]. Zero when all particles coincide. */
+    /** Weighted covariance of the particles' pose estimates about weightedMeanPose() (heading
+     * deviations wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i
+     * d_i d_i^T [m^2, rad^2]. Zero when all particles coincide. */
     Matrix3 weightedPoseCovariance() const;
     /** Log-weights of all particles. */
     std::vector<double> logWeights() const;

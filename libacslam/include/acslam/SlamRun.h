@@ -51,9 +51,9 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     /** Landmarks every particle starts with (optional; x y z type 0 0 ID, the filter's frame:
      * that of the first step), for localization in a known map. */
     std::string initial_map;
-    double initial_map_std = 0.01;  //!< [m] position sigma of each initial_map landmark
-    uint32_t random_seed = 1;            //!< seed of the filter's random stream
-    Method method = Method::FastSLAM;    //!< what runs
+    double initial_map_std = 0.01;     //!< [m] position sigma of each initial_map landmark
+    uint32_t random_seed = 1;          //!< seed of the filter's random stream
+    Method method = Method::FastSLAM;  //!< what runs
     PoseEstimate estimate = PoseEstimate::BestParticle;
 };
 
