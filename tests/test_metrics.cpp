@@ -256,7 +256,7 @@ TEST_CASE("peak memory is positive and covers a touched 64 MiB buffer", "[metric
     CHECK(peakMemoryMiB() >= 64);
 }
 
-TEST_CASE("FastSlamPdf pose covariance of hand-placed particles", "[metrics]")
+TEST_CASE("FastSlamPdf pose covariance of hand-placed particle estimates", "[metrics]")
 {
     FastSlamPdf pdf(5);
     CHECK(pdf.weightedPoseCovariance() == Matrix3::Zero());  // all at the origin
@@ -264,16 +264,16 @@ TEST_CASE("FastSlamPdf pose covariance of hand-placed particles", "[metrics]")
     // Equal weights (log_w far from 0 to exercise the normalization), headings across +-pi:
     // mean (1, 2, pi), deviations -/+(1, 2, 0.1).
     pdf.reset(2);
-    pdf.m_particles[0].d.pose = {0, 0, M_PI - 0.1};
-    pdf.m_particles[1].d.pose = {2, 4, -M_PI + 0.1};
+    pdf.m_particles[0].d.mean = {0, 0, M_PI - 0.1};
+    pdf.m_particles[1].d.mean = {2, 4, -M_PI + 0.1};
     pdf.m_particles[0].log_w = pdf.m_particles[1].log_w = -1000;
     Matrix3 expected;
     expected << 1, 2, 0.1, 2, 4, 0.2, 0.1, 0.2, 0.01;
     CHECK((pdf.weightedPoseCovariance() - expected).cwiseAbs().maxCoeff() < 1e-12);
 
     // Weights 1/4 and 3/4: mean x = 3, var x = 1/4 * 9 + 3/4 * 1 = 3.
-    pdf.m_particles[0].d.pose = {0, 1, 0.2};
-    pdf.m_particles[1].d.pose = {4, 1, 0.2};
+    pdf.m_particles[0].d.mean = {0, 1, 0.2};
+    pdf.m_particles[1].d.mean = {4, 1, 0.2};
     pdf.m_particles[0].log_w = 5 + std::log(1.0);
     pdf.m_particles[1].log_w = 5 + std::log(3.0);
     const Matrix3 C = pdf.weightedPoseCovariance();
