@@ -30,18 +30,21 @@ using MotionModelParameters = mrpt::obs::CActionRobotMovement2D::TMotionModelOpt
  * sigma_xy = 0.01 m + 0.1 m/m * d + 0.057 m/rad * |dphi|;
  * sigma_phi = 0.2 deg + 1.5 deg/m * d + 0.05 * |dphi|. There is no ground truth: a1 and a3 are
  * set against GPS over 5-10 s windows without drop-outs, whose scatter (GPS noise included) is
- * a rough upper bound of the odometry error: distance ratio GPS/odometry 0.998, robust sigma
- * 3.2% over 10 s (the model gives about 2%); change of chord heading, robust sigma 0.09 rad
- * over 5 s (the model gives 0.09 rad). a2, a4 and the minima are MRPT's defaults. */
+ * a rough upper bound of the odometry error (`acslam-cli calibrate victoria-park`): distance
+ * ratio GPS/odometry 0.998, robust sigma 2.7 % over 10 s (the model gives 1.8 %); change of
+ * chord heading, robust sigma 0.096 rad over 5 s at info.txt's geometry, 0.053 rad at the
+ * default a = 3.78 m (the model: 0.075 rad). A smaller a3 (0.85 deg/m) measured worse against
+ * GPS. a2, a4 and the minima are MRPT's defaults. */
 MotionModelParameters victoriaParkMotionModel();
 
 /** MRPT's Gaussian odometry model for MRCLAM steps (one per measurement time, median 0.24 s,
  * median 1.6 cm), fitted by robust maximum likelihood to the difference between integrated
- * odometry and Vicon increments over the 10,577 steps of the five robots of dataset 6:
- * sigma_xy = 0.001 m + 0.05 m/m * d + 0.035 m/rad * |dphi|;
+ * odometry and Vicon increments over the 10,577 steps of the five robots of dataset 6
+ * (`acslam-cli calibrate mrclam`: 0.049, 0.033, 0.364, 0.620, 0.0009, 0.0026 in the order
+ * below), rounded: sigma_xy = 0.001 m + 0.05 m/m * d + 0.035 m/rad * |dphi|;
  * sigma_phi = 0.002 rad + 0.37 rad/m * d + 0.6 rad/rad * |dphi| (MRCLAM's yaw rates are
- * poor, and late: see MrclamImportOptions::odometry_delay_s). 96% of the residuals lie within
- * 2 sigma (heavier tails than a Gaussian: 97.5% within 3 sigma). */
+ * poor, and late: see MrclamImportOptions::odometry_delay_s). 96.1 % of the residuals lie
+ * within 2 sigma (heavier tails than a Gaussian: 97.7 % within 3 sigma). */
 MotionModelParameters mrclamMotionModel();
 
 /** Options of importVictoriaPark(). */
@@ -50,20 +53,29 @@ struct VictoriaParkImportOptions
     /** Folder with odometry.csv, tree_detections.csv and (when `references`) gps.csv,
      * isam2_reference_poses.txt and isam2_reference_landmarks.txt. */
     std::string dir;
-    /** Range noise, 1-sigma [m]. Scan-to-scan repeatability of a tree is 0.055 m (robust sigma
-     * of consecutive detections through odometry, divided by sqrt 2): a lower bound, since a
-     * trunk centre is range + diameter / 2 from a fitted circle (diameters up to 1.5 m). */
+    /** Range noise, 1-sigma [m]. Scan-to-scan repeatability of a tree is 0.041 m (robust
+     * sigma of consecutive detections through odometry, divided by sqrt 2, at the default
+     * geometry; `acslam-cli calibrate victoria-park`): a lower bound, since a trunk centre is
+     * range + diameter / 2 from a fitted circle (diameters up to 1.5 m). 0.25 m measured worse
+     * against GPS (more duplicated trees). */
     double std_range_m = 0.5;
-    /** Bearing noise, 1-sigma [rad]. Repeatability 0.17 deg, close to the quantization of the
-     * 0.5 deg beam spacing (0.14 deg): 1 deg leaves room for odometry-to-scan timing. */
+    /** Bearing noise, 1-sigma [rad]. Repeatability 0.14 deg, close to the quantization of the
+     * 0.5 deg beam spacing (0.14 deg): 1 deg leaves room for odometry-to-scan timing; 0.5 and
+     * 2 deg measured worse against GPS. */
     double std_bearing_rad = mrpt::DEG2RAD(1.0);
     /** maxSensorDistance [m]: the SICK's 80 m (longer readings are "no reflection"); the data's
      * longest detection is 75.6 m. Detections beyond it are dropped (and counted). */
     double max_range_m = 80.0;
     MotionModelParameters motion = victoriaParkMotionModel();  //!< written into every action
-    /** Car geometry (info.txt): laser a ahead and b left of the rear axle centre, encoder on
-     * the rear left wheel H left of that centre, wheelbase L [m]. */
-    double a = 0.95, b = 0.5, H = 0.76, L = 2.83;
+    /** Car geometry: laser a ahead and b left of the rear axle centre, encoder on the rear
+     * left wheel H left of that centre, wheelbase L [m]. info.txt gives a = 0.95 m without
+     * saying from where; the data put the laser 3.78 m = L + 0.95 m ahead of the rear axle
+     * (0.95 m ahead of the front axle), as public implementations do: re-observed trees scatter
+     * least there (median 0.189 m, against 0.382 m at a = 0.95 m and 0.185 m at the grid's
+     * best (4.05, 0.65); `acslam-cli calibrate victoria-park`), and GPS agrees (mean RMSE over
+     * seeds 1..10 at 3.78 / 0.5 against 4.05 / 0.65: FastSLAM 2.0 2.25 / 2.27 m, ACSLAM 1.79 /
+     * 2.17 m, CESLAM 1.77 / 2.16 m). */
+    double a = 3.78, b = 0.5, H = 0.76, L = 2.83;
     /** Read gps.csv and the iSAM2 files (each then required). */
     bool references = true;
 };
@@ -123,10 +135,14 @@ struct MrclamImportOptions
     UnknownBarcodePolicy unknown_barcodes = UnknownBarcodePolicy::Drop;
     /** Range noise, 1-sigma [m]: std of range minus Vicon-predicted range over the 15,383
      * landmark measurements of dataset 6 (all robots), 5-robust-sigma outliers dropped; the
-     * robust sigma (MAD x 1.4826) is 0.131 m, median bias +0.012 m. */
+     * robust sigma (MAD x 1.4826) is 0.131 m, median bias +0.012 m. It grows with range
+     * (robust 0.07 m below 1.5 m, 0.09 m at 1.5-3 m, 0.18 m at 3-5 m, 0.14 m at 5-10 m; `acslam-cli
+     * calibrate mrclam`), not monotonically: [FastSLAM] std_range_per_m models such growth. */
     double std_range_m = 0.17;
     /** Bearing noise, 1-sigma [rad]: 0.0113 rad (0.65 deg) by the same measure; robust sigma
-     * 0.0083 rad, median bias -0.0014 rad. */
+     * 0.0083 rad, median bias -0.0014 rad; heavy tails (plain std 4.0 deg; 1.0 % beyond 5
+     * robust sigma), best fitted by a Student-t of 4 degrees of freedom ([FastSLAM]
+     * likelihood_dof). */
     double std_bearing_rad = 0.0113;
     /** maxSensorDistance [m]: the longest range in dataset 6 is 8.63 m. Longer measurements
      * are dropped (and counted). */
@@ -135,8 +151,9 @@ struct MrclamImportOptions
      * outside +-field_of_view_rad / 2 are dropped (and counted). */
     double field_of_view_rad = 1.2;
     /** Added to every odometry time [s]. 0 keeps the data as published; dataset 6 matches Vicon
-     * best at about +0.2 s (the robots execute their (v, w) that much later: the per-step
-     * heading residual std falls from 0.021 to 0.013 rad for robot 1). */
+     * best at +0.2 s for every robot (the robots execute their (v, w) that much later: the
+     * per-step heading residual std falls from 0.0273 to 0.0190 rad over the five robots, from
+     * 0.0269 to 0.0187 rad for robot 1; `acslam-cli calibrate mrclam`). */
     double odometry_delay_s = 0;
     /** > 0: steps without measurements (empty frames) are inserted in longer gaps between
      * measurement times, so that no step spans more than this [s]: the filters then propagate
