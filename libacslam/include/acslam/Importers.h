@@ -30,11 +30,11 @@ using MotionModelParameters = mrpt::obs::CActionRobotMovement2D::TMotionModelOpt
  * sigma_xy = 0.01 m + 0.1 m/m * d + 0.057 m/rad * |dphi|;
  * sigma_phi = 0.2 deg + 1.5 deg/m * d + 0.05 * |dphi|. There is no ground truth: a1 and a3 are
  * set against GPS over 5-10 s windows without drop-outs, whose scatter (GPS noise included) is
- * a rough upper bound of the odometry error (`acslam-cli calibrate victoria-park`): distance
- * ratio GPS/odometry 0.998, robust sigma 2.7 % over 10 s (the model gives 1.8 %); change of
- * chord heading, robust sigma 0.096 rad over 5 s at info.txt's geometry, 0.053 rad at the
- * default a = 3.78 m (the model: 0.075 rad). A smaller a3 (0.85 deg/m) measured worse against
- * GPS. a2, a4 and the minima are MRPT's defaults. */
+ * a rough upper bound of the odometry error (`acslam-cli calibrate victoria-park`, default
+ * geometry): distance ratio GPS/odometry 0.997, robust sigma 2.4 % over 10 s (the model gives
+ * 1.8 %); change of chord heading, robust sigma 0.053 rad over 5 s (the model: 0.075 rad). A
+ * smaller a3 (0.85 deg/m) measured worse against GPS. a2, a4 and the minima are MRPT's
+ * defaults. */
 MotionModelParameters victoriaParkMotionModel();
 
 /** MRPT's Gaussian odometry model for MRCLAM steps (one per measurement time, median 0.24 s,
