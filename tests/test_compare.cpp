@@ -140,6 +140,29 @@ TEST_CASE("compare: bad comparison INIs name the section and key", "[compare][ba
                       Contains("needs ACSLAM listed before it"));
     CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = FastSLAM2@0\n" + ds),
                       Contains("positive integer"));
+    CHECK_THROWS_WITH(
+        parse("[Compare]\ndatasets = d\nmethods = ACSLAM, FastSLAM2@ACSLAM:Paper\n" + ds),
+        Contains("needs ACSLAM:Paper listed before it"));
+    CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = ACSLAM:Papr\n" + ds),
+                      Contains("a preset (':Paper')"));
+    CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = MRPT_EKF:Paper\n" + ds),
+                      Contains("a preset (':Paper')"));
+    CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = ACSLAM, ACSLAM\n" + ds),
+                      Contains("'ACSLAM' is listed twice"));
+    {
+        const CompareOptions o = CompareOptions::fromIni(
+            mrpt::config::CConfigFileMemory(
+                "[Compare]\ndatasets = d\nmethods = ACSLAM:Paper, FastSLAM2@ACSLAM:Paper\n"
+                "reference = ACSLAM:Paper\n" +
+                ds),
+            dir);
+        REQUIRE(o.methods.size() == 2);
+        CHECK(o.methods[0].name == "ACSLAM");
+        CHECK((o.methods[0].preset && *o.methods[0].preset == Preset::Paper));
+        CHECK(o.methods[1].name == "FastSLAM2");
+        CHECK(!o.methods[1].preset);
+        CHECK(o.methods[1].particlesFrom == "ACSLAM:Paper");
+    }
     CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = ACSLAM\nseeds = 5..2\n" + ds),
                       Contains("[Compare] seeds"));
     CHECK_THROWS_WITH(parse("[Compare]\ndatasets = d\nmethods = ACSLAM\n[d]\nini = none.ini\n"),

@@ -90,9 +90,9 @@ MethodSpec parseMethod(const std::string& token)
     const std::string p = token.substr(at + 1);
     if (m.name == "ACSLAM" || m.name == "MRPT_EKF")
         bad("no particle count for ACSLAM (min/max_particles) or MRPT_EKF");
-    if (p == "ACSLAM")
+    if (p.rfind("ACSLAM", 0) == 0)  // ACSLAM or ACSLAM:PRESET, a method listed before
     {
-        m.particlesFromAcslam = true;
+        m.particlesFrom = p;
         return m;
     }
     char* end = nullptr;
@@ -404,13 +404,19 @@ CompareOptions CompareOptions::fromIni(const mrpt::config::CConfigFileBase& ini,
     }
     const std::string ms = ini.read_string(kSection, "methods", "");
     requireKey(!splitList(ms).empty(), kSection, "methods", ms, "name at least one method");
-    bool acslamSeen = false;
+    std::set<std::string> labels;
     for (const auto& t : splitList(ms))
     {
-        o.methods.push_back(parseMethod(t));
-        requireKey(!o.methods.back().particlesFromAcslam || acslamSeen, kSection, "methods", ms,
-                   "'" + t + "' needs ACSLAM listed before it");
-        acslamSeen = acslamSeen || o.methods.back().name == "ACSLAM";
+        const MethodSpec m = parseMethod(t);
+        requireKey(labels.insert(m.label).second, kSection, "methods", ms,
+                   "'" + t + "' is listed twice");
+        requireKey(m.particlesFrom.empty() ||
+                       std::any_of(o.methods.begin(), o.methods.end(),
+                                   [&](const MethodSpec& e)
+                                   { return e.name == "ACSLAM" && e.label == m.particlesFrom; }),
+                   kSection, "methods", ms,
+                   "'" + t + "' needs " + m.particlesFrom + " listed before it");
+        o.methods.push_back(m);
     }
     const std::string seeds = ini.read_string(kSection, "seeds", "1");
     {
@@ -512,7 +518,7 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
             if (!replay[job.dataset]) replay[job.dataset] = loadRunInputs(base[job.dataset]);
             in = &*replay[job.dataset];
         }
-        double acslamParticles = 0;
+        std::map<std::string, double> meanParticles;  // of the runs so far, by method label
         std::vector<std::vector<std::string>> runs, steps;
         for (const MethodSpec& m : o.methods)
         {
@@ -525,9 +531,9 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                 mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(m.name, c.slam.algorithm);
                 if (m.preset) c.slam.applyPreset(*m.preset);
                 if (m.particles) c.pf.sampleSize = m.particles;
-                if (m.particlesFromAcslam)
-                    c.pf.sampleSize =
-                        static_cast<unsigned>(std::max(1.0, std::round(acslamParticles)));
+                if (!m.particlesFrom.empty())
+                    c.pf.sampleSize = static_cast<unsigned>(
+                        std::max(1.0, std::round(meanParticles[m.particlesFrom])));
                 if (m.name == "ACSLAM")
                     c.pf.sampleSize = std::clamp<unsigned>(c.pf.sampleSize, c.slam.min_particles,
                                                            c.slam.max_particles);
@@ -538,12 +544,12 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
             {
                 c.run.method = Method::MRPT_RBPF;
                 if (m.particles) c.rbpf.particles = m.particles;
-                if (m.particlesFromAcslam)
-                    c.rbpf.particles =
-                        static_cast<unsigned>(std::max(1.0, std::round(acslamParticles)));
+                if (!m.particlesFrom.empty())
+                    c.rbpf.particles = static_cast<unsigned>(
+                        std::max(1.0, std::round(meanParticles[m.particlesFrom])));
             }
             const SlamResult r = runSlam(c, *in);
-            if (m.name == "ACSLAM") acslamParticles = r.mean_particles;
+            meanParticles[m.label] = r.mean_particles;
             runs.push_back(runRow(ds.name, m.label, job.seed, r));
             for (size_t k = 0; k < r.steps.size(); k++)
             {

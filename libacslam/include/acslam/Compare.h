@@ -21,16 +21,16 @@
 namespace acslam
 {
 /** One method of a comparison: `NAME`, optionally `:PRESET` (a [FastSLAM] preset, e.g.
- * `ACSLAM:Paper`), then optionally `@N` (N particles) or `@ACSLAM` (the mean particle count of
- * the run of the closest ACSLAM method listed before it, same dataset and seed, rounded, as
- * the paper did). */
+ * `ACSLAM:Paper`), then optionally `@N` (N particles) or `@ACSLAM` / `@ACSLAM:PRESET` (the mean
+ * particle count of that ACSLAM method's run on the same dataset and seed, rounded, as the
+ * paper did; the method must be listed before). */
 struct MethodSpec
 {
     std::string label;  //!< as written, e.g. "FastSLAM2@ACSLAM"
     std::string name;   //!< FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF
     std::optional<Preset> preset;  //!< applied over the dataset INI's [FastSLAM] options
     unsigned particles = 0;        //!< 0: the dataset INI's count
-    bool particlesFromAcslam = false;
+    std::string particlesFrom;     //!< @ACSLAM...: the label of the ACSLAM method
 };
 
 /** One dataset of a comparison, from section [NAME] of the comparison INI. */
