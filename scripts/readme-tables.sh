@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Regenerates the README's result tables into out/readme/*.md, each file headed by the command
+# that made it and the commit. Needs the imported datasets (bash scripts/import-datasets.sh).
+# Usage: bash scripts/readme-tables.sh [SECTION...]   (default: all sections, about 25 min here)
+# Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
+#           datasets ids phases mrclam-gaps soak bench
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CLI=build/apps/acslam-cli/acslam-cli
+[ -x "$CLI" ] || bash scripts/setup.sh
+[ -f out/datasets/victoria-park.rawlog ] || bash scripts/import-datasets.sh
+OUT=out/readme
+mkdir -p "$OUT"
+COMMIT=$(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo "+changes")
+
+# table NAME COMMAND...: runs COMMAND, writing its stdout to $OUT/NAME.md under a provenance line.
+table() {
+  local name=$1; shift
+  echo "== $name: $*" >&2
+  { echo "<!-- made by: $* (commit $COMMIT) -->"; "$@"; } > "$OUT/$name.md"
+}
+# compare NAME INI: a comparison into out/NAME (two shards on the two cores, merged), then its
+# tables into $OUT/NAME.md.
+compare() {
+  local name=$1 ini=$2
+  rm -rf "out/$name" "out/$name-s1" "out/$name-s2"
+  "$CLI" compare --ini "$ini" --shard 1/2 --out "out/$name-s1" >/dev/null &
+  "$CLI" compare --ini "$ini" --shard 2/2 --out "out/$name-s2" >/dev/null
+  wait
+  "$CLI" merge "out/$name-s1" "out/$name-s2" --out "out/$name" >/dev/null
+  { echo "<!-- made by: acslam-cli compare --ini $ini (as shards 1/2 and 2/2, merged) (commit $COMMIT) -->"
+    cat "out/$name/table_localization.md"; echo; cat "out/$name/table_runtime.md"; } > "$OUT/$name.md"
+}
+want() { [ $# -eq 0 ] && return 0; for s in "$@"; do [ "$s" = "$SECTION" ] && return 0; done; return 1; }
+SECTIONS=("$@")
+run() { SECTION=$1; want ${SECTIONS[@]+"${SECTIONS[@]}"}; }
+
+SIM="ini/paper-world.ini ini/bailey-webmap.ini ini/bailey-densemap.ini ini/long-loop.ini"
+MRCLAM="ini/mrclam-robot1.ini ini/mrclam-robot2.ini ini/mrclam-robot3.ini ini/mrclam-robot4.ini ini/mrclam-robot5.ini"
+FILTERS="ACSLAM ACSLAM:Paper CESLAM FastSLAM2 FastSLAM1"
+
+if run kf-slam; then
+  table kf-slam bash scripts/seed-table.sh -n 10 -t kf-slam -a "$FILTERS MRPT_EKF" ini/ACSLAM-kf-slam-demo.ini
+  table kf-slam-eq4 bash scripts/seed-table.sh -n 10 -t kf-slam-eq4 -a "CESLAM ACSLAM ACSLAM:Paper" \
+    -s "FastSLAM.pose_uncertainty_in_association false" ini/ACSLAM-kf-slam-demo.ini
+fi
+run compare-paper && compare paper-compare ini/paper-compare.ini
+run compare-kf-slam && compare kf-slam-demo-compare ini/kf-slam-demo-compare.ini
+run compare-mrclam && compare mrclam-compare ini/mrclam-compare.ini
+run compare-vp && compare victoria-park-compare ini/victoria-park-compare.ini
+run clutter && compare paper-clutter ini/paper-clutter-compare.ini
+if run phases; then
+  [ -f out/paper-compare/runs.csv ] || compare paper-compare ini/paper-compare.ini
+  table phases python3 scripts/error-by-phase.py out/paper-compare 45
+fi
+if run datasets; then
+  table datasets-sim bash scripts/seed-table.sh -t datasets -a "$FILTERS MRPT_EKF" $SIM
+  table datasets-mrclam bash scripts/seed-table.sh -t datasets -a "$FILTERS MRPT_EKF" $MRCLAM
+  table datasets-vp bash scripts/seed-table.sh -t datasets -a "$FILTERS" ini/victoria-park.ini
+fi
+if run ids; then
+  table ids bash scripts/seed-table.sh -t ids -a "$FILTERS MRPT_EKF" -s "FastSLAM.use_landmark_ids true" \
+    -s "MRPT_EKF.hide_landmark_ids false" ini/ACSLAM-kf-slam-demo.ini $MRCLAM ini/long-loop.ini
+fi
+if run mrclam-gaps; then
+  # One Gaussian increment across MRCLAM's long gaps against odometry-only steps every 0.25 s.
+  "$CLI" import mrclam --dir ../shared/datasets/utias-mrclam/dataset6 --robot 1 \
+    --out out/datasets/mrclam-r1-nogaps >/dev/null 2>&1
+  sed 's|mrclam-r1\.rawlog|mrclam-r1-nogaps.rawlog|; s|mrclam-r1_ground_truth_robot_path|mrclam-r1-nogaps_ground_truth_robot_path|' \
+    ini/mrclam-robot1.ini > out/datasets/mrclam-robot1-nogaps.ini
+  sed -i 's|\.\./out/datasets/|./|' out/datasets/mrclam-robot1-nogaps.ini
+  table mrclam-gaps bash scripts/seed-table.sh -t mrclam-gaps -a "FastSLAM2 ACSLAM" \
+    ini/mrclam-robot1.ini out/datasets/mrclam-robot1-nogaps.ini
+fi
+if run soak; then
+  table soak "$CLI" soak --ini ini/soak.ini --steps 1000000 --report-every 100000
+fi
+if run bench; then
+  table bench build/bench/acslam_bench --part all --repeat 1
+fi
