@@ -40,8 +40,8 @@ MRCLAM="ini/mrclam-robot1.ini ini/mrclam-robot2.ini ini/mrclam-robot3.ini ini/mr
 FILTERS="ACSLAM ACSLAM:Paper CESLAM FastSLAM2 FastSLAM1"
 
 if run kf-slam; then
-  table kf-slam bash scripts/seed-table.sh -n 10 -t kf-slam -a "$FILTERS MRPT_EKF" ini/ACSLAM-kf-slam-demo.ini
-  table kf-slam-eq4 bash scripts/seed-table.sh -n 10 -t kf-slam-eq4 -a "CESLAM ACSLAM ACSLAM:Paper" \
+  table kf-slam bash scripts/seed-table.sh -n 10 -d 4 -t kf-slam -a "$FILTERS MRPT_EKF" ini/ACSLAM-kf-slam-demo.ini
+  table kf-slam-eq4 bash scripts/seed-table.sh -n 10 -d 4 -t kf-slam-eq4 -a "CESLAM ACSLAM ACSLAM:Paper" \
     -s "FastSLAM.pose_uncertainty_in_association false" ini/ACSLAM-kf-slam-demo.ini
 fi
 run compare-paper && compare paper-compare ini/paper-compare.ini
@@ -59,7 +59,7 @@ if run datasets; then
   table datasets-vp bash scripts/seed-table.sh -t datasets -a "$FILTERS" ini/victoria-park.ini
 fi
 if run ids; then
-  table ids bash scripts/seed-table.sh -t ids -a "$FILTERS MRPT_EKF" -s "FastSLAM.use_landmark_ids true" \
+  table ids bash scripts/seed-table.sh -d 4 -t ids -a "$FILTERS MRPT_EKF" -s "FastSLAM.use_landmark_ids true" \
     -s "MRPT_EKF.hide_landmark_ids false" ini/ACSLAM-kf-slam-demo.ini $MRCLAM ini/long-loop.ini
 fi
 if run mrclam-gaps; then

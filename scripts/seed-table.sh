@@ -4,21 +4,24 @@
 # [FastSLAM] preset, e.g. ACSLAM:Paper) or MRPT_EKF; -s adds 'Section.key value' settings to
 # every run (acslam-cli run --set), e.g. -s "FastSLAM.use_landmark_ids true".
 # Usage: scripts/seed-table.sh [-n SEEDS] [-a "ACSLAM ACSLAM:Paper MRPT_EKF ..."] [-s SETTING]...
-#        [-t TAG] INI...   (after scripts/setup.sh; outputs under out/seed-table/TAG/)
+#        [-t TAG] [-d DIGITS] INI...   (after scripts/setup.sh; outputs under out/seed-table/TAG/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CLI=build/apps/acslam-cli/acslam-cli
+CLI=${ACSLAM_CLI:-build/apps/acslam-cli/acslam-cli}  # ACSLAM_CLI: another build's
 SEEDS=5
 ALGOS="ACSLAM MRPT_EKF"
 TAG=default
+DIGITS=3
 SETS=()
-while getopts "n:a:s:t:" opt; do
+while getopts "n:a:s:t:d:" opt; do
   case $opt in
     n) SEEDS=$OPTARG ;;
     a) ALGOS=$OPTARG ;;
     s) SETS+=(--set "$OPTARG") ;;
     t) TAG=$OPTARG ;;
-    *) echo "usage: $0 [-n SEEDS] [-a METHODS] [-s SETTING]... [-t TAG] INI..." >&2; exit 2 ;;
+    d) DIGITS=$OPTARG ;;
+    *) echo "usage: $0 [-n SEEDS] [-a METHODS] [-s SETTING]... [-t TAG] [-d DIGITS] INI..." >&2
+       exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -42,7 +45,8 @@ import json, sys, statistics as st
 m = [json.load(open(l.strip())) for l in sys.stdin]
 r = [x['position_rmse_m'] for x in m]
 sd = st.stdev(r) if len(r) > 1 else 0.0
-print('| $name | $a | %d | %.3f +- %.3f (%.3f..%.3f) | %.3f | %.0f | %.1f | %.3f | %d |' % (
+f = '%.${DIGITS}f'
+print(('| $name | $a | %d | ' + f + ' +- ' + f + ' (' + f + '..' + f + ') | %.3f | %.0f | %.1f | %.3f | %d |') % (
     len(r), st.mean(r), sd, min(r), max(r), m[0]['odometry_position_rmse_m'],
     st.mean(x['landmarks_estimated'] for x in m), st.mean(x['mean_particles'] for x in m),
     st.mean(x['filter_cpu_s'] for x in m), sum(x['underflow_steps'] for x in m)))"

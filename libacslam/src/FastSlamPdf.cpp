@@ -112,7 +112,7 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
         const Vector3 d(p.d.mean.x - mean.x, p.d.mean.y - mean.y,
                         wrapAngle(p.d.mean.phi - mean.phi));
         sw += w;
-        cov += w * d * d.transpose();
+        cov += w * (d * d.transpose() + p.d.meanCov);
     }
     return cov / sw;
 }
@@ -519,6 +519,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             }
             p.pose = sampleGaussian(pose, rng);
             p.mean = pose.mean;
+            p.meanCov = pose.cov;
             for (const auto& [index, m] : updates)
             {
                 if (index < 0)
@@ -563,6 +564,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
                                                                    : sampleGaussian(pose, rng);
             p.mean = pose.mean;
+            p.meanCov = pose.cov;
             break;
         }
     }

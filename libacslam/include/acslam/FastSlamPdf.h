@@ -78,6 +78,7 @@ struct FastSlamParticle
      * ACSLAM's eq. 5 correction), which the draw only adds noise to; FastSLAM 1.0 (whose
      * weights select among the drawn poses): the pose itself. */
     TPose2D mean{0, 0, 0};
+    Matrix3 meanCov = Matrix3::Zero();  //!< that Gaussian's covariance (FastSLAM 1.0: zero)
     SharedLandmarkMap landmarks;
 };
 
@@ -231,8 +232,9 @@ public:
      * for the heading). */
     TPose2D weightedMeanPose() const;
     /** Weighted covariance of the particles' pose estimates about weightedMeanPose() (heading
-     * deviations wrapped to (-pi, pi]), with the weights normalized from the log-weights: sum_i w_i
-     * d_i d_i^T [m^2, rad^2]. Zero when all particles coincide. */
+     * deviations wrapped to (-pi, pi]), with the weights normalized from the log-weights:
+     * sum_i w_i (d_i d_i^T + meanCov_i) [m^2, rad^2], the spread of the estimates plus the
+     * uncertainty each holds. */
     Matrix3 weightedPoseCovariance() const;
     /** Log-weights of all particles. */
     std::vector<double> logWeights() const;
