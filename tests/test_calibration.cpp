@@ -447,9 +447,23 @@ TEST_CASE("MRCLAM calibration: range-noise growth and bearing noise and odometry
     CHECK(exact.motion.model.minStdXY < 1e-4);
     CHECK(exact.motion.model.minStdPHI < 1e-4);
 
+    // The excerpt's errors are drawn independently: the lag correlation is 0 within 4
+    // standard errors (1 / sqrt(pairs)); every measurement has its residual.
+    REQUIRE(r.residuals.size() == excerpt.landmarkRows);
+    REQUIRE(r.lag_pairs > 100);
+    CHECK(std::abs(r.range_lag_correlation) < 4 / std::sqrt(double(r.lag_pairs)));
+    CHECK(std::abs(r.bearing_lag_correlation) < 4 / std::sqrt(double(r.lag_pairs)));
+
     std::string out, err;
-    REQUIRE(cli({"calibrate", "mrclam", "--dir", dir, "--robots", "1"}, out, err) == 0);
+    const std::string csv = dir + "/residuals.csv";
+    REQUIRE(cli({"calibrate", "mrclam", "--dir", dir, "--robots", "1", "--residuals", csv}, out,
+                err) == 0);
     CHECK(out == toMarkdown(r));
+    std::ifstream f(csv);
+    std::string line;
+    size_t lines = 0;
+    while (std::getline(f, line)) lines++;
+    CHECK(lines == excerpt.landmarkRows + 1);  // a header, then one row each
 }
 
 TEST_CASE("Calibration: bad kinds or options or folders or files are one-line errors",
@@ -571,6 +585,9 @@ TEST_CASE("Calibration real data: the prototype's figures", "[calibration][real-
     CHECK(mr.beyond5 == Approx(0.010).margin(0.0005));
     CHECK(mr.beyond10 == Approx(0.0008).margin(0.00005));
     CHECK(mr.motion.steps == 10577);
+    // Range errors of one landmark persist from one measurement to the next.
+    CHECK(mr.lag_pairs == 12639);
+    CHECK(mr.range_lag_correlation == Approx(0.956).margin(0.001));
     for (const auto& d : mr.delays)
         if (d.delay_s != Approx(0.2)) CHECK(d.all.stddev > mr.delays[4].all.stddev);
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -829,9 +830,43 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
             range.push_back(m.range);
             er.push_back(m.range - delta.norm());
             eb.push_back(wrapAngle(m.bearing - std::atan2(delta.y(), delta.x()) + x.phi));
+            out.residuals.push_back({c.robot, it->second, m.time, m.range, er.back(), eb.back()});
             c.landmark++;
         }
         out.counts.push_back(c);
+    }
+    {
+        // Consecutive measurements of one landmark by one robot, at most the lag apart.
+        std::map<std::pair<int, int>, const MrclamResidual*> last;
+        std::vector<double> r0, r1, b0, b1;
+        for (const MrclamResidual& e : out.residuals)
+        {
+            const MrclamResidual*& prev = last[{e.robot, e.subject}];
+            if (prev && e.time - prev->time <= o.correlation_lag_s && e.time > prev->time)
+            {
+                r0.push_back(prev->range_error), r1.push_back(e.range_error);
+                b0.push_back(prev->bearing_error), b1.push_back(e.bearing_error);
+            }
+            prev = &e;
+        }
+        const auto corr = [](const std::vector<double>& a, const std::vector<double>& b)
+        {
+            const double n = static_cast<double>(a.size());
+            if (a.size() < 2) return kNaN;
+            double ma = 0, mb = 0;
+            for (size_t i = 0; i < a.size(); i++) ma += a[i] / n, mb += b[i] / n;
+            double sab = 0, saa = 0, sbb = 0;
+            for (size_t i = 0; i < a.size(); i++)
+            {
+                sab += (a[i] - ma) * (b[i] - mb);
+                saa += (a[i] - ma) * (a[i] - ma);
+                sbb += (b[i] - mb) * (b[i] - mb);
+            }
+            return sab / std::sqrt(saa * sbb);
+        };
+        out.lag_pairs = r0.size();
+        out.range_lag_correlation = corr(r0, r1);
+        out.bearing_lag_correlation = corr(b0, b1);
     }
     out.rangeAll = rangeBin(-std::numeric_limits<double>::infinity(),
                             std::numeric_limits<double>::infinity(), range, er, o.trim_sigmas);
@@ -1179,6 +1214,15 @@ std::string toMarkdown(const MrclamCalibration& r)
                  percent(r.beyond5, 2), percent(r.beyond10, 2)});
     s += bearing.str();
 
+    Table lag(
+        "Correlation of the residuals of consecutive measurements of one landmark by one "
+        "robot at most " +
+            fixed(o.correlation_lag_s, 2) + " s apart (0: independent errors)",
+        {"pairs", "range", "bearing"});
+    lag.row({std::to_string(r.lag_pairs), fixed(r.range_lag_correlation, 3),
+             fixed(r.bearing_lag_correlation, 3)});
+    s += lag.str();
+
     Table t(
         "Bivariate Student-t of the residuals normalized by (sigma_r(r), robust bearing "
         "sigma), scale diag(1, 1): mean log-likelihood per measurement",
@@ -1239,6 +1283,20 @@ std::string toMarkdown(const MrclamCalibration& r)
     delay.row(best);
     s += delay.str();
     return s;
+}
+
+void writeResiduals(const MrclamCalibration& c, const std::string& path)
+{
+    std::ofstream f(path);
+    f << "robot,time_s,subject,range_m,range_error_m,bearing_error_deg\n";
+    char line[160];
+    for (const MrclamResidual& e : c.residuals)
+    {
+        std::snprintf(line, sizeof(line), "%d,%.3f,%d,%.3f,%.4f,%.4f\n", e.robot, e.time, e.subject,
+                      e.range, e.range_error, mrpt::RAD2DEG(e.bearing_error));
+        f << line;
+    }
+    if (!f) throw std::runtime_error(path + ": cannot write");
 }
 
 }  // namespace acslam

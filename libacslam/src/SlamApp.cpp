@@ -448,10 +448,15 @@ std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* a
                                      cmd);
     TCLAP::ValueArg<std::string> robots("", "robots", "mrclam: robots pooled (default 1..5)", false,
                                         "1..5", "A..B", cmd);
+    TCLAP::ValueArg<std::string> residuals(
+        "", "residuals", "mrclam: also write every measurement's residual against Vicon (CSV)",
+        false, "", "FILE", cmd);
     if (!parseCommand(cmd, argc, argv, 3)) return {};
     if (kind == "victoria-park")
     {
         if (robots.isSet()) throw std::invalid_argument("--robots: only for calibrate mrclam");
+        if (residuals.isSet())
+            throw std::invalid_argument("--residuals: only for calibrate mrclam");
         VictoriaParkCalibrationOptions o;
         o.dir = dir.getValue();
         return [o](std::ostream& os) { os << toMarkdown(calibrateVictoriaPark(o)); };
@@ -459,7 +464,12 @@ std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* a
     MrclamCalibrationOptions o;
     o.dir = dir.getValue();
     o.robots = parseRobots(robots.getValue());
-    return [o](std::ostream& os) { os << toMarkdown(calibrateMrclam(o)); };
+    return [o, csv = residuals.getValue()](std::ostream& os)
+    {
+        const MrclamCalibration c = calibrateMrclam(o);
+        if (!csv.empty()) writeResiduals(c, csv);
+        os << toMarkdown(c);
+    };
 }
 
 std::function<void(std::ostream&)> parseCompare(int argc, const char* const* argv)
@@ -527,7 +537,7 @@ std::string SlamApp::usage()
            "  acslam-cli import mrclam --dir DIR [--robot N] [--hide-ids] --out PREFIX\n"
            "      Converts a raw dataset (../shared/datasets) to PREFIX.rawlog + ground truth.\n"
            "  acslam-cli calibrate victoria-park --dir DIR\n"
-           "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5]\n"
+           "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5] [--residuals FILE]\n"
            "      Reproduces the import defaults that came from fits of the raw data (Markdown).\n"
            "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] --out DIR\n"
            "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"

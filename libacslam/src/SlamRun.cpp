@@ -732,13 +732,24 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
     }
     {
         auto f = open("steps.csv");
-        f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m\n";
+        f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m,std_x_m,"
+             "std_y_m,std_yaw_deg\n";
         for (size_t k = 0; k < r.steps.size(); k++)
         {
             const auto& s = r.steps[k];
             std::snprintf(buf, sizeof(buf), "%zu,%.6f,%zu,%.6g,%zu,%.9f,%.9f,%.9f,%.9f,", k, s.time,
                           s.particles, s.ess, s.landmarks, s.cpu_s, s.pose.x, s.pose.y, s.pose.phi);
-            f << buf << (s.position_error_m ? num(*s.position_error_m) : "") << "\n";
+            f << buf << (s.position_error_m ? num(*s.position_error_m) : "");
+            if (s.pose_cov)  // the estimate's standard deviations
+            {
+                const Matrix3& C = *s.pose_cov;
+                std::snprintf(buf, sizeof(buf), ",%.6g,%.6g,%.6g", std::sqrt(C(0, 0)),
+                              std::sqrt(C(1, 1)), mrpt::RAD2DEG(std::sqrt(C(2, 2))));
+                f << buf;
+            }
+            else
+                f << ",,,";
+            f << "\n";
         }
     }
     open("metrics.json") << metricsJson(r);

@@ -165,7 +165,8 @@ struct MrclamCalibrationOptions
      * fitted to. Bins are by measured range. */
     std::vector<double> coarse_bins_m{0, 1.5, 3, 5, 10};
     std::vector<double> fine_bins_m{1, 2, 3, 4, 5, 6, 7, 8};
-    double trim_sigmas = 5;  //!< trimmed std: within this many robust sigmas of the median
+    double correlation_lag_s = 1.0;  //!< pairs of measurements of one landmark this close [s]
+    double trim_sigmas = 5;          //!< trimmed std: within this many robust sigmas of the median
     /** Degrees of freedom tried for the bivariate Student-t (plus the Gaussian). */
     std::vector<double> t_dofs{1, 2, 3, 4, 5, 6, 8, 10, 15, 20, 30};
     /** Added to the odometry times for the motion-model fit [s] (the importer's default). */
@@ -212,11 +213,26 @@ struct DelayRow
     SampleStats all;                    //!< [rad]
 };
 
+/** One landmark measurement against Vicon. */
+struct MrclamResidual
+{
+    int robot = 0, subject = 0;
+    double time = 0;           //!< [s]
+    double range = 0;          //!< measured [m]
+    double range_error = 0;    //!< measured minus Vicon-predicted [m]
+    double bearing_error = 0;  //!< [rad]
+};
+
 /** What calibrateMrclam() returns. */
 struct MrclamCalibration
 {
     MrclamCalibrationOptions options;  //!< as run
     std::vector<MrclamRobotCounts> counts;
+    std::vector<MrclamResidual> residuals;  //!< every measurement of 1., in file order
+    /** Correlation of the residuals of consecutive measurements of one landmark by one robot
+     * at most options.correlation_lag_s apart (0: independent errors), and their count. */
+    double range_lag_correlation = 0, bearing_lag_correlation = 0;
+    size_t lag_pairs = 0;
 
     // 1. Sensor noise against Vicon.
     RangeBin rangeAll;  //!< every measurement
@@ -258,6 +274,10 @@ struct MrclamCalibration
  * Throws std::invalid_argument on bad options, std::runtime_error on a missing or corrupt
  * file. */
 MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& options);
+
+/** Writes every residual of `c` as CSV (robot, time_s, subject, range_m, range_error_m,
+ * bearing_error_deg). Throws std::runtime_error naming the file if it cannot. */
+void writeResiduals(const MrclamCalibration& c, const std::string& path);
 
 /** The result as Markdown: one table per figure, each under a one-line heading. */
 std::string toMarkdown(const VictoriaParkCalibration& result);
