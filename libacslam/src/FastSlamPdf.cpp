@@ -209,6 +209,15 @@ double FastSlamPdf::weightOf(const Association& a) const
     return robustLogLik(a.ll, options.likelihood_dof);
 }
 
+bool FastSlamPdf::notApplied(const Association& a, const Measurement& m, double& logLik) const
+{
+    if (a.outlier)
+        logLik += weightOf(a);  // weighed all the same
+    else if (a.ambiguous)
+        logLik += newLandmarkLogWeight(m);  // as a measurement no landmark explains
+    return a.outlier || a.ambiguous;
+}
+
 double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
 {
     if (options.association_threshold_type == ThresholdType::LogLikelihood)
@@ -273,10 +282,8 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
 
 FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
                                                 const TPose2D& x, const Matrix3* poseCov,
-                                                const Matrix3* gateCov, const Measurement& m,
-                                                bool checkVisibility) const
+                                                const Measurement& m, bool checkVisibility) const
 {
-    if (!gateCov) gateCov = poseCov;
     Association best;
     double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
     // Unknown IDs: no landmark accepted, but one within new_landmark_threshold: ambiguous.
@@ -304,11 +311,8 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         const GaussianLogLik ll = gaussianLogLik2(nu, S);
         if (gate)
         {
-            GaussianLogLik g = ll;
-            if (gateCov != poseCov)
-                g = gaussianLogLik2(nu, Q + pred.H_x * (*gateCov) * pred.H_x.transpose());
-            nearest2 = std::min(nearest2, g.mahalanobis2);
-            if (!accepted(g.logLik, g.mahalanobis2)) return;
+            nearest2 = std::min(nearest2, ll.mahalanobis2);
+            if (!accepted(ll.logLik, ll.mahalanobis2)) return;
         }
         if (ll.logLik > best.ll.logLik) best = {static_cast<int>(i), pred, Q, ll};
     };
@@ -330,7 +334,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         return best;
     }
     std::array<double, SharedLandmarkMap::kTiers> radius{};
-    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, gateCov, m, radius))
+    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
     {
         for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
         return finish();
@@ -463,17 +467,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             p.mean = p.pose;
             for (const Measurement& m : measurements)
             {
-                const Association a = associate(scratch, p, p.pose, nullptr, nullptr, m, false);
-                if (a.outlier)
-                {  // weighed, but not applied
-                    stepLogLik += weightOf(a);
-                    continue;
-                }
-                if (a.ambiguous)
-                {
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
+                const Association a = associate(scratch, p, p.pose, nullptr, m, false);
+                if (notApplied(a, m, stepLogLik)) continue;
                 if (a.index < 0)
                 {
                     addLandmark(p, p.pose, m, scratch);
@@ -496,18 +491,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             updates.clear();
             for (const Measurement& m : measurements)
             {
-                const Association a =
-                    associate(scratch, p, pose.mean, &pose.cov, nullptr, m, false);
-                if (a.outlier)
-                {  // weighed, but not applied
-                    stepLogLik += weightOf(a);
-                    continue;
-                }
-                if (a.ambiguous)
-                {
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
+                const Association a = associate(scratch, p, pose.mean, &pose.cov, m, false);
+                if (notApplied(a, m, stepLogLik)) continue;
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
@@ -537,20 +522,10 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             pose.mean = compose(p.pose, motion.sample(rng));
             for (const Measurement& m : measurements)
             {
-                const Association a =
-                    associate(scratch, p, pose.mean,
-                              options.pose_uncertainty_in_association ? &pose.cov : nullptr,
-                              nullptr, m, true);
-                if (a.outlier)
-                {  // weighed, but not applied
-                    stepLogLik += weightOf(a);
-                    continue;
-                }
-                if (a.ambiguous)
-                {
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
+                const Association a = associate(
+                    scratch, p, pose.mean,
+                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, m, true);
+                if (notApplied(a, m, stepLogLik)) continue;
                 if (a.index < 0)
                 {
                     addLandmark(p, pose.mean, m, scratch);

@@ -308,12 +308,13 @@ private:
     size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
                            Scratch& scratch) const;
     /** The most likely landmark for `m` seen from `x` that passes the gate (known IDs: the
-     * landmark with m's ID, or an outlier when beyond the gate). The likelihood's S includes
-     * H_x poseCov H_x^T when poseCov is given; the gate uses gateCov instead (nullptr: the
-     * same as poseCov). */
+     * landmark with m's ID, an outlier when beyond known_id_gate). S includes H_x poseCov
+     * H_x^T when poseCov is given. */
     Association associate(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
-                          const Matrix3* poseCov, const Matrix3* gateCov, const Measurement& m,
-                          bool checkVisibility) const;
+                          const Matrix3* poseCov, const Measurement& m, bool checkVisibility) const;
+    /** An outlier or ambiguous association is not applied: adds its weight factor to
+     * `logLik` and returns true. */
+    bool notApplied(const Association& a, const Measurement& m, double& logLik) const;
     bool accepted(double logLik, double mahalanobis2) const;
     /** The log weight factor of an associated measurement (robust when likelihood_dof > 0). */
     double weightOf(const Association& a) const;
