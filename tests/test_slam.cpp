@@ -444,6 +444,33 @@ TEST_CASE("powFactor raises each step's likelihood to that power in the weights"
     for (size_t i = 0; i < logW[0].size(); i++) CHECK(logW[1][i] == Approx(0.5 * logW[0][i]));
 }
 
+TEST_CASE("exclusive_association: two measurements of one scan never update the same landmark",
+          "[slam]")
+{
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        for (const bool exclusive : {false, true})
+        {
+            INFO("exclusive_association " << exclusive);
+            FastSlamPdf pdf(5);
+            pdf.options.algorithm = a;
+            pdf.options.exclusive_association = exclusive;
+            pdf.setSeed(3);
+            mrpt::bayes::CParticleFilter pf;
+            pf.m_options.adaptiveSampleSize = true;
+            const auto still = odometry(0, 0, 0);
+            pf.executeOn(pdf, still.get(), measurementFrame({{2.0f, 0.0f, -1}}).get());
+            // Both readings lie within the gate of the one landmark (the second 1 sigma off).
+            pf.executeOn(pdf, still.get(),
+                         measurementFrame({{2.0f, 0.0f, -1}, {2.01f, 0.0f, -1}}).get());
+            for (const auto& p : pdf.m_particles)
+                CHECK(p.d.landmarks.size() == (exclusive ? 2u : 1u));
+        }
+    }
+}
+
 TEST_CASE("known IDs: an innovation beyond known_id_gate is an outlier, weighed but not applied",
           "[slam]")
 {

@@ -18,26 +18,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
 namespace acslam
 {
 using mrpt::bayes::CParticleFilter;
-
-struct FastSlamPdf::Association
-{
-    int index = -1;  //!< landmark index in the particle's map; -1: none accepted
-    RangeBearingPrediction pred;
-    Matrix2 Q;  //!< H_m P H_m^T + R (no pose term)
-    /** log N(nu; 0, S) and nu^T S^-1 nu, S including the pose term where one was given. */
-    GaussianLogLik ll{-std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity()};
-    bool outlier = false;  //!< known ID, but the innovation is beyond the gate: not applied
-    /** Unknown IDs: none accepted, but the nearest within new_landmark_threshold: neither
-     * associated nor a new landmark (not applied). */
-    bool ambiguous = false;
-};
 
 FastSlamPdf::FastSlamPdf(size_t numParticles)
 {
@@ -280,9 +267,31 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
     return true;
 }
 
+bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const TPose2D& x,
+                                   const Matrix3* poseCov, const Measurement& m, size_t i,
+                                   bool checkVisibility, Association& out) const
+{
+    const Landmark& lm = p.landmarks[i];
+    const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
+    const Matrix2 Q = innovationCovariance(lm, pred, m.R);
+    Matrix2 S = Q;
+    if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
+    if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
+    {
+        const double k = options.visibility_margin_sigma;
+        const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
+        if (pred.z[0] + dr < m.minRange) return false;
+        if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return false;
+        if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return false;
+    }
+    out = {static_cast<int>(i), pred, Q, gaussianLogLik2(innovation(m.z, pred.z), S)};
+    return true;
+}
+
 FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
                                                 const TPose2D& x, const Matrix3* poseCov,
-                                                const Measurement& m, bool checkVisibility) const
+                                                const Measurement& m, bool checkVisibility,
+                                                uint32_t measurement) const
 {
     Association best;
     double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
@@ -292,29 +301,15 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
         return best;
     };
-    const auto evaluate = [&](size_t i, bool gate)
+    const auto evaluate = [&](size_t i)
     {
-        const Landmark& lm = p.landmarks[i];
-        const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
-        const Matrix2 Q = innovationCovariance(lm, pred, m.R);
-        Matrix2 S = Q;
-        if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
-        if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
-        {
-            const double k = options.visibility_margin_sigma;
-            const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
-            if (pred.z[0] + dr < m.minRange) return;
-            if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return;
-            if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return;
-        }
-        const Vector2 nu = innovation(m.z, pred.z);
-        const GaussianLogLik ll = gaussianLogLik2(nu, S);
-        if (gate)
-        {
-            nearest2 = std::min(nearest2, ll.mahalanobis2);
-            if (!accepted(ll.logLik, ll.mahalanobis2)) return;
-        }
-        if (ll.logLik > best.ll.logLik) best = {static_cast<int>(i), pred, Q, ll};
+        Association a;
+        if (!evaluateLandmark(p, x, poseCov, m, i, checkVisibility, a)) return;
+        nearest2 = std::min(nearest2, a.ll.mahalanobis2);
+        if (!accepted(a.ll.logLik, a.ll.mahalanobis2)) return;
+        if (measurement != kNoPairs)
+            scratch.pairs.push_back({a.ll.logLik, measurement, static_cast<uint32_t>(i)});
+        if (a.ll.logLik > best.ll.logLik) best = a;
     };
     if (options.use_landmark_ids)
     {
@@ -326,7 +321,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         }
         if (index < p.landmarks.size())
         {
-            evaluate(index, false);
+            evaluateLandmark(p, x, poseCov, m, index, false, best);
             const double g = options.known_id_gate;
             best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
             scratch.outliers += best.outlier;
@@ -336,7 +331,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     std::array<double, SharedLandmarkMap::kTiers> radius{};
     if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
     {
-        for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i, true);
+        for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i);
         return finish();
     }
     const TPose2D sw = compose(x, m.sensor);
@@ -345,8 +340,61 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
     for (double& r : radius) r += pad;
     p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
-    for (const uint32_t i : scratch.candidates) evaluate(i, true);  // ascending: ties as before
+    for (const uint32_t i : scratch.candidates) evaluate(i);  // ascending: ties as before
     return finish();
+}
+
+void FastSlamPdf::planScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                           const Matrix3* poseCov, const std::vector<Measurement>& measurements,
+                           bool checkVisibility) const
+{
+    const auto n = static_cast<uint32_t>(measurements.size());
+    scratch.order.resize(n);
+    std::iota(scratch.order.begin(), scratch.order.end(), 0u);
+    scratch.plan.clear();
+    if (!options.exclusive_association || options.use_landmark_ids || n < 2) return;
+    // Every gated (measurement, landmark) pair at the prior pose, then the most likely first:
+    // each measurement and each landmark used at most once.
+    scratch.pairs.clear();
+    scratch.plan.assign(n, Association{});
+    for (uint32_t j = 0; j < n; j++)
+        scratch.plan[j] = associate(scratch, p, x, poseCov, measurements[j], checkVisibility, j);
+    std::stable_sort(scratch.pairs.begin(), scratch.pairs.end(),
+                     [](const Pair& a, const Pair& b) { return a.logLik > b.logLik; });
+    // plan[j].index: the landmark assigned (the rest of plan[j] is re-evaluated when applied);
+    // -1: none left for it, a new landmark (or ambiguous, as associate() found).
+    for (Association& a : scratch.plan) a.index = -1;
+    scratch.assignedLogLik.assign(n, -std::numeric_limits<double>::infinity());
+    scratch.taken.clear();
+    for (const Pair& q : scratch.pairs)
+    {
+        if (scratch.plan[q.measurement].index >= 0 ||
+            std::find(scratch.taken.begin(), scratch.taken.end(), q.landmark) !=
+                scratch.taken.end())
+            continue;
+        scratch.plan[q.measurement].index = static_cast<int>(q.landmark);
+        scratch.assignedLogLik[q.measurement] = q.logLik;
+        scratch.taken.push_back(q.landmark);
+    }
+    // The most confident first: in FastSLAM 2.0 and CESLAM each one corrects the pose for the
+    // next.
+    std::stable_sort(scratch.order.begin(), scratch.order.end(),
+                     [&](uint32_t a, uint32_t b)
+                     { return scratch.assignedLogLik[a] > scratch.assignedLogLik[b]; });
+}
+
+FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const FastSlamParticle& p,
+                                                      const TPose2D& x, const Matrix3* poseCov,
+                                                      const Measurement& m, uint32_t j,
+                                                      bool checkVisibility) const
+{
+    if (scratch.plan.empty()) return associate(scratch, p, x, poseCov, m, checkVisibility);
+    const Association& planned = scratch.plan[j];
+    if (planned.index < 0) return planned;
+    Association a;  // the planned landmark, predicted from the pose as corrected so far
+    if (!evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a))
+        return planned;
+    return a;
 }
 
 void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
@@ -465,9 +513,11 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         {
             p.pose = compose(p.pose, motion.sample(rng));
             p.mean = p.pose;
-            for (const Measurement& m : measurements)
+            planScan(scratch, p, p.pose, nullptr, measurements, false);
+            for (const uint32_t j : scratch.order)
             {
-                const Association a = associate(scratch, p, p.pose, nullptr, m, false);
+                const Measurement& m = measurements[j];
+                const Association a = associateInScan(scratch, p, p.pose, nullptr, m, j, false);
                 if (notApplied(a, m, stepLogLik)) continue;
                 if (a.index < 0)
                 {
@@ -489,9 +539,12 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             pose.mean = compose(p.pose, motion.mean());
             auto& updates = scratch.updates;  // reused: no allocation once grown
             updates.clear();
-            for (const Measurement& m : measurements)
+            planScan(scratch, p, pose.mean, &pose.cov, measurements, false);
+            for (const uint32_t j : scratch.order)
             {
-                const Association a = associate(scratch, p, pose.mean, &pose.cov, m, false);
+                const Measurement& m = measurements[j];
+                const Association a =
+                    associateInScan(scratch, p, pose.mean, &pose.cov, m, j, false);
                 if (notApplied(a, m, stepLogLik)) continue;
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
@@ -520,11 +573,12 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::ACSLAM:
         {
             pose.mean = compose(p.pose, motion.sample(rng));
-            for (const Measurement& m : measurements)
+            const Matrix3* poseCov = options.pose_uncertainty_in_association ? &pose.cov : nullptr;
+            planScan(scratch, p, pose.mean, poseCov, measurements, true);
+            for (const uint32_t j : scratch.order)
             {
-                const Association a = associate(
-                    scratch, p, pose.mean,
-                    options.pose_uncertainty_in_association ? &pose.cov : nullptr, m, true);
+                const Measurement& m = measurements[j];
+                const Association a = associateInScan(scratch, p, pose.mean, poseCov, m, j, true);
                 if (notApplied(a, m, stepLogLik)) continue;
                 if (a.index < 0)
                 {

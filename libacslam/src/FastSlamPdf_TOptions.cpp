@@ -24,6 +24,7 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     new_landmark_threshold = readDouble(c, s, "new_landmark_threshold", new_landmark_threshold);
     requireKey(new_landmark_threshold >= 0, s, "new_landmark_threshold", new_landmark_threshold,
                "must be >= 0");
+    exclusive_association = readBool(c, s, "exclusive_association", exclusive_association);
     known_id_gate = readDouble(c, s, "known_id_gate", known_id_gate);
     requireKey(known_id_gate >= 0, s, "known_id_gate", known_id_gate, "must be >= 0 (0: no gate)");
     corrected_pose = readEnum(c, s, "corrected_pose", corrected_pose);
@@ -106,6 +107,9 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
              "unknown IDs: a measurement no landmark accepts starts a new one only if its nearest "
              "is beyond this Mahalanobis distance, else it is not applied [sigma]; <= "
              "association_threshold: always");
+    writeKey(c, s, "exclusive_association", exclusive_association,
+             "unknown IDs: associate a scan's measurements jointly (most likely pair first), "
+             "no landmark taking two of them; false: each on its own");
     writeKey(c, s, "known_id_gate", known_id_gate,
              "known IDs: an innovation beyond this Mahalanobis distance is an outlier, weighed "
              "but not applied [sigma]; 0: no gate");

@@ -16,6 +16,7 @@
 #include <mrpt/typemeta/TEnumType.h>
 
 #include <array>
+#include <limits>
 #include <shared_mutex>
 #include <unordered_map>
 #include <vector>
@@ -133,6 +134,10 @@ public:
          * and not applied (Bailey's FastSLAM uses 2 and 5) [sigma]; <= association_threshold:
          * no such band. */
         double new_landmark_threshold = 0;
+        /** Unknown IDs: the measurements of one scan are associated jointly, most likely pair
+         * first, so that two of them never update the same landmark (false: each on its own,
+         * as eq. 3 reads). */
+        bool exclusive_association = false;
         /** Known IDs: a measurement whose innovation lies beyond this Mahalanobis distance
          * (under the algorithm's S) is an outlier: weighed, but neither corrects the pose nor
          * updates the landmark [sigma]; 0: no gate. */
@@ -288,11 +293,36 @@ public:
                                             size_t* invalid = nullptr) const;
 
 private:
-    struct Association;
+    /** One measurement's association with a landmark. */
+    struct Association
+    {
+        int index = -1;  //!< landmark index in the particle's map; -1: none accepted
+        RangeBearingPrediction pred;
+        Matrix2 Q;  //!< H_m P H_m^T + R (no pose term)
+        /** log N(nu; 0, S) and nu^T S^-1 nu, S including the pose term where one was given. */
+        GaussianLogLik ll{-std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity()};
+        bool outlier = false;  //!< known ID, but the innovation is beyond the gate: not applied
+        /** Unknown IDs: none accepted, but the nearest within new_landmark_threshold: neither
+         * associated nor a new landmark (not applied). */
+        bool ambiguous = false;
+    };
     /** Buffers of one worker, reused so that the per-measurement loop does not allocate. */
+    /** A gated (measurement, landmark) pair of one scan, for exclusive_association. */
+    struct Pair
+    {
+        double logLik;
+        uint32_t measurement, landmark;
+    };
+    static constexpr uint32_t kNoPairs = UINT32_MAX;
     struct Scratch
     {
         std::vector<uint32_t> candidates;
+        std::vector<Pair> pairs;             //!< exclusive_association: the scan's gated pairs
+        std::vector<Association> plan;       //!< per measurement; empty: associate each alone
+        std::vector<uint32_t> order;         //!< the order the scan's measurements are applied in
+        std::vector<uint32_t> taken;         //!< landmarks already assigned in the scan
+        std::vector<double> assignedLogLik;  //!< per measurement: its assigned pair's
         std::vector<std::pair<int, const Measurement*>> updates;
         std::vector<uint32_t> seen;    //!< landmarks associated in this step
         std::vector<uint32_t> pruned;  //!< landmarks to remove after this step
@@ -307,11 +337,29 @@ private:
      * before this step (newer landmarks were just created). Returns the count removed. */
     size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
                            Scratch& scratch) const;
+    /** m against landmark i seen from x (prediction, Q, likelihood with S including H_x
+     * poseCov H_x^T when poseCov is given); false: CESLAM's visibility check skips it. */
+    bool evaluateLandmark(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
+                          const Measurement& m, size_t i, bool checkVisibility,
+                          Association& out) const;
     /** The most likely landmark for `m` seen from `x` that passes the gate (known IDs: the
-     * landmark with m's ID, an outlier when beyond known_id_gate). S includes H_x poseCov
-     * H_x^T when poseCov is given. */
+     * landmark with m's ID, an outlier when beyond known_id_gate). `measurement` other than
+     * kNoPairs: every gated candidate is also added to scratch.pairs under that index. */
     Association associate(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
-                          const Matrix3* poseCov, const Measurement& m, bool checkVisibility) const;
+                          const Matrix3* poseCov, const Measurement& m, bool checkVisibility,
+                          uint32_t measurement = kNoPairs) const;
+    /** The order in which a scan's measurements are applied (scratch.order) and, with
+     * exclusive_association (unknown IDs), their joint association at the prior pose
+     * (scratch.plan): the gated pairs assigned most likely first, so that no landmark takes
+     * two measurements of one scan. */
+    void planScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                  const Matrix3* poseCov, const std::vector<Measurement>& measurements,
+                  bool checkVisibility) const;
+    /** Measurement j's association: planScan()'s, predicted from the pose as corrected so far,
+     * or, without a plan, associate(). */
+    Association associateInScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                                const Matrix3* poseCov, const Measurement& m, uint32_t j,
+                                bool checkVisibility) const;
     /** An outlier or ambiguous association is not applied: adds its weight factor to
      * `logLik` and returns true. */
     bool notApplied(const Association& a, const Measurement& m, double& logLik) const;
