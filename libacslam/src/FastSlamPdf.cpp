@@ -392,8 +392,7 @@ FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const Fa
     const Association& planned = scratch.plan[j];
     if (planned.index < 0) return planned;
     Association a;  // the planned landmark, predicted from the pose as corrected so far
-    if (!evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a))
-        return planned;
+    evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a);
     return a;
 }
 
