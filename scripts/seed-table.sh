@@ -25,8 +25,8 @@ while getopts "n:a:s:t:d:" opt; do
   esac
 done
 shift $((OPTIND - 1))
-echo "| dataset | method | runs | position RMSE [m] mean +- std (min..max) | odometry RMSE [m] | landmarks (mean) | particles (mean) | filter CPU [s] (mean) | underflow steps (sum) |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| dataset | method | runs | position RMSE [m] mean +- std (min..max) | odometry RMSE [m] | landmarks (mean) | true / reference landmarks | spurious after SE(2) map fit (mean) | map-fit landmark RMSE [m] (mean) | particles (mean) | filter CPU [s] (mean) | underflow steps (sum) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for ini in "$@"; do
   name=$(basename "$ini" .ini)
   for a in $ALGOS; do
@@ -46,9 +46,15 @@ m = [json.load(open(l.strip())) for l in sys.stdin]
 r = [x['position_rmse_m'] for x in m]
 sd = st.stdev(r) if len(r) > 1 else 0.0
 f = '%.${DIGITS}f'
-print(('| $name | $a | %d | ' + f + ' +- ' + f + ' (' + f + '..' + f + ') | %.3f | %.0f | %.1f | %.3f | %d |') % (
+nan = float('nan')
+ref = m[0].get('map_fit_matched', 0) + m[0].get('map_fit_missed', 0)
+fit = [x['map_fit_rmse_m'] for x in m if isinstance(x.get('map_fit_rmse_m'), float)]
+opt = lambda v, fmt: fmt % v if ref else '-'
+print(('| $name | $a | %d | ' + f + ' +- ' + f + ' (' + f + '..' + f + ') | %.3f | %.0f | %s | %s | %s | %.1f | %.3f | %d |') % (
     len(r), st.mean(r), sd, min(r), max(r), m[0]['odometry_position_rmse_m'],
-    st.mean(x['landmarks_estimated'] for x in m), st.mean(x['mean_particles'] for x in m),
+    st.mean(x['landmarks_estimated'] for x in m), opt(ref, '%d'),
+    opt(st.mean(x.get('map_fit_spurious', nan) for x in m), '%.0f'),
+    opt(st.mean(fit) if fit else nan, '%.2f'), st.mean(x['mean_particles'] for x in m),
     st.mean(x['filter_cpu_s'] for x in m), sum(x['underflow_steps'] for x in m)))"
   done
 done

@@ -95,15 +95,21 @@ TEST_CASE("compare: every table row and figure, merge of shards equals the whole
         std::istringstream in(slurp(csvPath));
         std::vector<std::string> lines;
         std::string l;
+        std::vector<bool>
+            timing;  // per column: filter_cpu_s, filter_cpu_ms_per_step, peak_memory_mib
         while (std::getline(in, l))
         {
             std::vector<std::string> f;
             std::stringstream ss(l);
             for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-            // drop filter_cpu_s, filter_cpu_ms_per_step, peak_memory_mib (columns 19..21)
+            if (timing.empty())
+                for (const auto& name : f)
+                    timing.push_back(name == "filter_cpu_s" || name == "filter_cpu_ms_per_step" ||
+                                     name == "peak_memory_mib");
+            REQUIRE(f.size() <= timing.size());
             std::string kept;
             for (size_t i = 0; i < f.size(); i++)
-                if (i < 19 || i > 21) kept += f[i] + ",";
+                if (!timing[i]) kept += f[i] + ",";
             lines.push_back(kept);
         }
         std::sort(lines.begin(), lines.end());  // the same runs, in any order

@@ -200,6 +200,34 @@ TEST_CASE("matchLandmarks: 2000 estimates x 200 true landmarks", "[metrics]")
     }
 }
 
+TEST_CASE("matchLandmarksFitted: a displaced map matches whole, its duplicates stay spurious",
+          "[metrics]")
+{
+    std::vector<Vector2> truth;
+    for (int i = 0; i < 40; i++) truth.emplace_back(7.0 * (i % 8), 9.0 * (i / 8) + 0.5 * (i % 3));
+    // The map as a filter whose path went wrong would leave it: turned by 3 deg about a far
+    // point and shifted by 2.5 m (more than the gate), with two duplicates 1.5 m off.
+    const TPose2D wrong{2.5, -1.0, 3.0 * M_PI / 180};
+    std::vector<Vector2> est;
+    for (const auto& t : truth)
+    {
+        const TPose2D p = compose(wrong, TPose2D{t.x(), t.y(), 0});
+        est.emplace_back(p.x, p.y);
+    }
+    est.push_back(est[5] + Vector2(1.5, 0));
+    est.push_back(est[17] + Vector2(0, -1.5));
+    const LandmarkMatching inPlace = matchLandmarks(est, truth, 1.0);
+    CHECK(inPlace.pairs.size() < 10);
+    const FittedLandmarkMatching f = matchLandmarksFitted(est, truth, 1.0);
+    CHECK(f.matching.pairs.size() == 40);
+    CHECK(f.matching.missed == 0);
+    CHECK(f.matching.spurious == 2);
+    CHECK(f.matching.rmse_m < 1e-9);
+    const TPose2D back = compose(f.fit, wrong);  // the fit undoes the displacement
+    CHECK(std::hypot(back.x, back.y) < 1e-9);
+    CHECK(std::abs(back.phi) < 1e-12);
+}
+
 TEST_CASE("NEES of known Gaussian cases, wrapped heading, non-PD covariance", "[metrics]")
 {
     const Matrix3 P = Vector3(4, 1, 1).asDiagonal();

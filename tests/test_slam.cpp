@@ -543,6 +543,68 @@ TEST_CASE("landmark existence prunes a landmark seen once and keeps those seen a
     }
 }
 
+TEST_CASE(
+    "tentative landmarks: confirmed by re-observation, dropped when not, weightless until then",
+    "[slam]")
+{
+    for (const Algorithm a :
+         {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        FastSlamPdf pdf(10);
+        pdf.options.algorithm = a;
+        pdf.options.tentative_hits = 2;
+        pdf.options.tentative_window = 3;
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        // Standing still: a landmark seen in every step, and one reading of clutter.
+        pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}, {4.0f, -0.5f, -1}}).get());
+        REQUIRE(pdf.bestParticle().landmarks.size() == 2);
+        CHECK(pdf.bestParticle().tentative.size() == 2);
+        // Its first re-observation, 2 sigma off, is still weighed as a new landmark: half the
+        // first step's factor (two new landmarks), not the likelihood of the innovation.
+        const std::vector<double> w0 = pdf.logWeights();
+        pf.executeOn(pdf, nullptr, measurementFrame({{3.02f, 0.0f, -1}}).get());
+        const std::vector<double> w1 = pdf.logWeights();
+        for (size_t i = 0; i < w1.size(); i++) CHECK(w1[i] - w0[i] == Approx(0.5 * w0[i]));
+        pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}}).get());
+        CHECK(pdf.bestParticle().landmarks.size() == 2);  // the clutter's window is 3 steps
+        pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}}).get());
+        // Confirmed after two associations; the clutter, never re-observed, is gone.
+        for (const auto& p : pdf.m_particles)
+        {
+            REQUIRE(p.d.landmarks.size() == 1);
+            CHECK(p.d.landmarks[0].mean.x() == Approx(3.0).margin(0.05));
+            CHECK(p.d.landmarks[0].hits == 3);
+            CHECK(p.d.tentative.empty());
+        }
+        CHECK(pdf.prunedLandmarks() == pdf.particlesCount());
+        // Once confirmed it stays, seen or not.
+        for (int k = 0; k < 5; k++) pf.executeOn(pdf, nullptr, measurementFrame({}).get());
+        CHECK(pdf.bestParticle().landmarks.size() == 1);
+    }
+}
+
+TEST_CASE("landmark existence: a landmark hidden behind a nearer one gets no negative evidence",
+          "[slam]")
+{
+    for (const double occluder : {0.0, 0.3})
+    {
+        INFO("occluder_radius " << occluder);
+        FastSlamPdf pdf(3);
+        pdf.options.algorithm = Algorithm::FastSLAM1;
+        pdf.options.landmark_existence = true;
+        pdf.options.occluder_radius = occluder;
+        mrpt::bayes::CParticleFilter pf;
+        pf.m_options.adaptiveSampleSize = true;
+        // A pole at 3 m in front of one at 6 m; then only the near one is detected.
+        pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}, {6.0f, 0.0f, -1}}).get());
+        for (int k = 0; k < 6; k++)
+            pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}}).get());
+        CHECK(pdf.bestParticle().landmarks.size() == (occluder > 0 ? 2u : 1u));
+    }
+}
+
 TEST_CASE("an absurd but finite odometry increment never makes a particle pose non-finite",
           "[slam][bad-input]")
 {

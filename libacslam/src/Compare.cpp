@@ -174,6 +174,10 @@ const std::vector<std::string> kRunColumns = {"dataset",
                                               "landmarks_matched",
                                               "landmarks_missed",
                                               "landmarks_spurious",
+                                              "map_fit_rmse_m",
+                                              "map_fit_matched",
+                                              "map_fit_missed",
+                                              "map_fit_spurious",
                                               "mean_nees",
                                               "mean_particles",
                                               "min_particles",
@@ -187,6 +191,7 @@ std::vector<std::string> runRow(const std::string& dataset, const std::string& m
                                 uint32_t seed, const SlamResult& r)
 {
     const bool noLandmarkTruth = r.trueLandmarks.empty();
+    const bool noMapFit = noLandmarkTruth && r.referenceLandmarks.empty();
     return {dataset,
             method,
             std::to_string(seed),
@@ -202,6 +207,10 @@ std::vector<std::string> runRow(const std::string& dataset, const std::string& m
             noLandmarkTruth ? "nan" : std::to_string(r.landmarks_matched),
             noLandmarkTruth ? "nan" : std::to_string(r.landmarks_missed),
             noLandmarkTruth ? "nan" : std::to_string(r.landmarks_spurious),
+            num(r.map_fit_rmse_m),
+            noMapFit ? "nan" : std::to_string(r.map_fit_matched),
+            noMapFit ? "nan" : std::to_string(r.map_fit_missed),
+            noMapFit ? "nan" : std::to_string(r.map_fit_spurious),
             num(r.mean_nees),
             num(r.mean_particles),
             std::to_string(r.min_particles),
@@ -667,6 +676,9 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
                 for (const char* k :
                      {"landmarks_matched", "landmarks_missed", "landmarks_spurious"})
                     st[k].v.pop_back();
+            if (toDouble(row[16]) + toDouble(row[17]) == 0)
+                for (const char* k : {"map_fit_matched", "map_fit_missed", "map_fit_spurious"})
+                    st[k].v.pop_back();
             if (!row.back().empty()) notes[row[0] + "|" + row[1]] = row.back();
             allRuns.push_back(row);
         }
@@ -693,7 +705,8 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
            "RMSE / "
         << reference
         << " | final error [m] | yaw RMSE [deg] | landmark RMSE [m] | missed | spurious | "
-           "pose NEES |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+           "spurious after map fit | pose NEES "
+           "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     locCsv << "dataset,method,seeds,mean_error_m,mean_error_std_m,rmse_m,rmse_std_m,rmse_ratio,"
               "final_error_m,yaw_rmse_deg,landmark_rmse_m,missed,spurious,nees\n";
     rt << "| dataset | method | seeds | particles mean (min..max) | filter CPU [s] | per step [ms] "
@@ -722,6 +735,7 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
                 << pm(s["yaw_rmse_deg"], "%.2f") << " | " << pm(s["landmark_rmse_m"]) << " | "
                 << fixed(s["landmarks_missed"].mean(), "%.1f") << " | "
                 << fixed(s["landmarks_spurious"].mean(), "%.1f") << " | "
+                << fixed(s["map_fit_spurious"].mean(), "%.1f") << " | "
                 << fixed(s["mean_nees"].mean(), "%.3g") << " |\n";
             locCsv << d << "," << m << "," << n << "," << num(s["mean_position_error_m"].mean())
                    << "," << num(s["mean_position_error_m"].stdev()) << ","

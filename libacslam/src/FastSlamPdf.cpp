@@ -53,10 +53,16 @@ void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
     shared.setCellSize(cellSize);
     for (size_t i = 0; i < map.size(); i++)
     {
-        shared.push_back(map[i]);
+        Landmark lm = map[i];
+        lm.hits = std::numeric_limits<uint16_t>::max();  // known: never tentative
+        shared.push_back(lm);
         if (map[i].id >= 0) m_idToIndex[map[i].id] = i;
     }
-    for (auto& p : m_particles) p.d.landmarks = shared;
+    for (auto& p : m_particles)
+    {
+        p.d.landmarks = shared;
+        p.d.tentative.clear();
+    }
 }
 
 std::vector<double> FastSlamPdf::logWeights() const
@@ -406,7 +412,19 @@ void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPos
 
 void FastSlamPdf::markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const
 {
-    if (!options.landmark_existence) return;
+    const uint16_t hits = p.landmarks[i].hits;
+    if (hits < std::numeric_limits<uint16_t>::max())
+        p.landmarks.modify(i, [](Landmark& lm) { lm.hits++; });
+    if (options.tentative_hits > 0 && hits + 1u == options.tentative_hits)
+    {  // confirmed
+        const auto it = std::find(p.tentative.begin(), p.tentative.end(), uint32_t(i));
+        if (it != p.tentative.end()) p.tentative.erase(it);
+    }
+    if (options.landmark_existence) updateScore(p, i, scratch);
+}
+
+void FastSlamPdf::updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const
+{
     p.landmarks.modify(i,
                        [&](Landmark& lm)
                        {
@@ -428,6 +446,22 @@ size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<Senso
         std::array<double, SharedLandmarkMap::kTiers> radius;
         radius.fill(v.maxRange);
         p.landmarks.candidatesNear(s.x, s.y, radius, scratch.candidates);
+        // A landmark hidden behind a nearer one (an occluder of radius occluder_radius) gives
+        // no evidence of its absence.
+        const double occ = options.occluder_radius;
+        const auto occluded = [&](const Vector2& d, double r)
+        {
+            for (const uint32_t k : scratch.candidates)
+            {
+                const Vector2 e = p.landmarks[k].mean - Vector2(s.x, s.y);
+                const double rk = e.norm();
+                if (!(rk < r - occ) || !(rk > occ)) continue;
+                // the angle between the two directions against the occluder's half-width
+                const double angle = std::atan2(std::abs(e.x() * d.y() - e.y() * d.x()), e.dot(d));
+                if (angle < std::asin(occ / rk)) return true;
+            }
+            return false;
+        };
         for (const uint32_t i : scratch.candidates)
         {
             if (i >= before || std::binary_search(scratch.seen.begin(), scratch.seen.end(), i))
@@ -444,6 +478,7 @@ size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<Senso
                 if (!(std::abs(wrapAngle(std::atan2(dy, dx) - s.phi)) < v.halfFov - marginB))
                     continue;
             }
+            if (occ > 0 && occluded(Vector2(dx, dy), r)) continue;
             p.landmarks.modify(
                 i, [&](Landmark& l) { l.existence -= static_cast<float>(options.existence_miss); });
             if (p.landmarks[i].existence < options.existence_prune_below)
@@ -454,8 +489,30 @@ size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<Senso
     std::sort(scratch.pruned.rbegin(), scratch.pruned.rend());
     scratch.pruned.erase(std::unique(scratch.pruned.begin(), scratch.pruned.end()),
                          scratch.pruned.end());
-    for (const uint32_t i : scratch.pruned) p.landmarks.eraseByMovingLast(i);
+    eraseLandmarks(p, scratch.pruned);
     return scratch.pruned.size();
+}
+
+size_t FastSlamPdf::expireTentative(FastSlamParticle& p, Scratch& scratch) const
+{
+    scratch.pruned.clear();
+    for (const uint32_t i : p.tentative)
+        if (m_steps - p.landmarks[i].born >= options.tentative_window) scratch.pruned.push_back(i);
+    std::sort(scratch.pruned.rbegin(), scratch.pruned.rend());
+    eraseLandmarks(p, scratch.pruned);
+    return scratch.pruned.size();
+}
+
+void FastSlamPdf::eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices)
+{
+    for (const uint32_t i : indices)
+    {
+        const auto last = static_cast<uint32_t>(p.landmarks.size() - 1);
+        auto& t = p.tentative;
+        t.erase(std::remove(t.begin(), t.end(), i), t.end());
+        if (i != last) std::replace(t.begin(), t.end(), last, i);  // it moves into slot i
+        p.landmarks.eraseByMovingLast(i);
+    }
 }
 
 void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m,
@@ -477,6 +534,9 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
     }
     Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
     if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
+    lm.born = static_cast<uint32_t>(m_steps);
+    if (options.tentative_hits > 0)
+        p.tentative.push_back(static_cast<uint32_t>(p.landmarks.size()));
     p.landmarks.push_back(lm);
 }
 
@@ -524,7 +584,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                stepLogLik += weightOf(a);
+                stepLogLik += isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a);
                 p.landmarks.modify(a.index,
                                    [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
                 markSeen(p, a.index, scratch);
@@ -548,6 +608,11 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 updates.emplace_back(a.index, &m);
                 if (a.index < 0)
                 {
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
+                if (isTentative(p, a.index))
+                {  // updated below, but not yet evidence about the pose
                     stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
@@ -585,8 +650,13 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                stepLogLik += weightOf(a);  // eq. 3, at the pose before this correction
-                correctPose(pose, a.pred, a.Q, m.z);
+                if (isTentative(p, a.index))
+                    stepLogLik += newLandmarkLogWeight(m);  // not yet evidence about the pose
+                else
+                {
+                    stepLogLik += weightOf(a);  // eq. 3, at the pose before this correction
+                    correctPose(pose, a.pred, a.Q, m.z);
+                }
                 updateLandmarkAt(p, a.index, pose.mean, m, scratch);
             }
             p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
@@ -599,6 +669,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
     if (options.landmark_existence)
         scratch.prunedTotal += updateExistence(p, views, before, scratch);
+    if (options.tentative_hits > 0) scratch.prunedTotal += expireTentative(p, scratch);
 }
 
 void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)

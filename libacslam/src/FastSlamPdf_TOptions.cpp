@@ -40,6 +40,10 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     existence_miss = readDouble(c, s, "existence_miss", existence_miss);
     existence_max = readDouble(c, s, "existence_max", existence_max);
     existence_prune_below = readDouble(c, s, "existence_prune_below", existence_prune_below);
+    occluder_radius = readDouble(c, s, "occluder_radius", occluder_radius);
+    requireKey(occluder_radius >= 0, s, "occluder_radius", occluder_radius, "must be >= 0");
+    tentative_hits = readUnsigned(c, s, "tentative_hits", tentative_hits);
+    tentative_window = readUnsigned(c, s, "tentative_window", tentative_window);
     likelihood_dof = readDouble(c, s, "likelihood_dof", likelihood_dof);
     std_range = readDouble(c, s, "std_range", std_range);
     std_range_per_m = readDouble(c, s, "std_range_per_m", std_range_per_m);
@@ -71,6 +75,10 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
                "must be >= existence_hit");
     requireKey(existence_prune_below < existence_hit, s, "existence_prune_below",
                existence_prune_below, "must be < existence_hit (else every landmark is pruned)");
+    requireKey(!(tentative_hits > 0 && use_landmark_ids), s, "tentative_hits", tentative_hits,
+               "needs use_landmark_ids = false (known landmarks are confirmed)");
+    requireKey(tentative_hits <= 1000, s, "tentative_hits", tentative_hits, "must be at most 1000");
+    requireKey(tentative_window >= 1, s, "tentative_window", tentative_window, "must be >= 1");
     requireKey(likelihood_dof >= 0, s, "likelihood_dof", likelihood_dof,
                "must be >= 0 (0: Gaussian)");
     requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
@@ -147,6 +155,15 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "existence_max", existence_max, "the score's cap");
     writeKey(c, s, "existence_prune_below", existence_prune_below,
              "a landmark whose score falls below this is removed");
+    writeKey(c, s, "occluder_radius", occluder_radius,
+             "landmark_existence: radius of each landmark as an object that hides those behind "
+             "it (no negative evidence for them) [m]; 0: none hidden");
+    writeKey(c, s, "tentative_hits", tentative_hits,
+             "a new landmark counts in weights and poses once associated this many times within "
+             "tentative_window steps, and is removed if not; 0: no tentative landmarks; needs "
+             "use_landmark_ids = false");
+    writeKey(c, s, "tentative_window", tentative_window,
+             "steps a tentative landmark has to be confirmed");
     writeKey(c, s, "likelihood_dof", likelihood_dof,
              "degrees of freedom of the Student-t likelihood of each associated measurement "
              "(heavy tails: an outlier cannot erase a particle); 0: Gaussian (eq. 3)");

@@ -4,6 +4,8 @@
  * memory.
  */
 #include <acslam/Metrics.h>
+
+#include <acslam/GroundTruth.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -217,6 +219,39 @@ double mahalanobis2(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<do
     return llt.matrixL().solve(e).squaredNorm();
 }
 }  // namespace
+
+FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimated,
+                                            const std::vector<Vector2>& truth, double gate_m)
+{
+    FittedLandmarkMatching out;
+    std::vector<Vector2> moved = estimated;
+    const auto move = [&](const TPose2D& fit)
+    {
+        for (size_t i = 0; i < estimated.size(); i++)
+        {
+            const TPose2D p = compose(fit, TPose2D{estimated[i].x(), estimated[i].y(), 0});
+            moved[i] = {p.x, p.y};
+        }
+    };
+    // Coarse to fine, so that a map displaced by more than the gate is still found.
+    for (const double scale : {4.0, 2.0, 1.0})
+    {
+        out.matching = matchLandmarks(moved, truth, scale * gate_m);
+        for (int round = 0; round < 50 && out.matching.pairs.size() >= 2; round++)
+        {
+            std::vector<Vector2> a, b;
+            for (const auto& [e, t] : out.matching.pairs)
+                a.push_back(estimated[e]), b.push_back(truth[t]);
+            out.fit = fitSE2(a, b);
+            move(out.fit);
+            LandmarkMatching next = matchLandmarks(moved, truth, scale * gate_m);
+            const bool same = next.pairs == out.matching.pairs;
+            out.matching = std::move(next);
+            if (same) break;
+        }
+    }
+    return out;
+}
 
 double poseNees(const TPose2D& estimate, const TPose2D& truth, const Matrix3& P)
 {

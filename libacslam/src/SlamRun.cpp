@@ -81,6 +81,10 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                "must be > 0");
     ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
     ground_truth_landmarks = c.read_string(s, "ground_truth_landmarks", ground_truth_landmarks);
+    reference_landmarks = c.read_string(s, "reference_landmarks", reference_landmarks);
+    requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
+               "reference_landmarks", reference_landmarks,
+               "give either ground_truth_landmarks or reference_landmarks, not both");
     initial_map = c.read_string(s, "initial_map", initial_map);
     initial_map_std = readDouble(c, s, "initial_map_std", initial_map_std);
     requireKey(initial_map_std > 0, s, "initial_map_std", initial_map_std, "must be > 0");
@@ -119,6 +123,9 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
              "false: position-only truth (GPS), no yaw metrics");
     writePath("ground_truth_landmarks", ground_truth_landmarks,
               "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth");
+    writePath("reference_landmarks", reference_landmarks,
+              "landmarks of a reference solution, x y [ID] rows, in the frame of the first step "
+              "(optional: compared with the map after an SE(2) fit only)");
     writePath("initial_map", initial_map,
               "landmarks every particle starts with, x y z type 0 0 ID, in the frame of the "
               "first step (optional: localization in a known map)");
@@ -151,6 +158,7 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.run.rawlog = detail::resolvePath(cfg.run.rawlog, baseDir);
     cfg.run.ground_truth = detail::resolvePath(cfg.run.ground_truth, baseDir);
     cfg.run.ground_truth_landmarks = detail::resolvePath(cfg.run.ground_truth_landmarks, baseDir);
+    cfg.run.reference_landmarks = detail::resolvePath(cfg.run.reference_landmarks, baseDir);
     cfg.run.initial_map = detail::resolvePath(cfg.run.initial_map, baseDir);
     loadPfOptions(cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
@@ -544,6 +552,7 @@ RunInputs loadRunInputs(const SlamConfig& config)
                 l.x = p.x, l.y = p.y;
             }
     }
+    if (!o.reference_landmarks.empty()) in.reference = loadLandmarks(o.reference_landmarks);
     return in;
 }
 
@@ -606,6 +615,21 @@ SlamResult runSlam(const SlamConfig& config, const RunInputs& in)
         r.landmarks_matched = m.pairs.size();
         r.landmarks_missed = m.missed;
         r.landmarks_spurious = m.spurious;
+    }
+    r.map_fit_rmse_m = kNaN;
+    const auto& reference = r.trueLandmarks.empty() ? in.reference : r.trueLandmarks;
+    r.referenceLandmarks = in.reference;
+    if (!reference.empty())
+    {
+        std::vector<Vector2> est, truth;
+        for (const auto& l : r.landmarks) est.push_back(l.mean);
+        for (const auto& l : reference) truth.emplace_back(l.x, l.y);
+        const LandmarkMatching m =
+            matchLandmarksFitted(est, truth, config.run.landmark_gate).matching;
+        r.map_fit_rmse_m = m.rmse_m;
+        r.map_fit_matched = m.pairs.size();
+        r.map_fit_missed = m.missed;
+        r.map_fit_spurious = m.spurious;
     }
     r.peak_memory_mib = peakMemoryMiB();
     return r;
@@ -684,6 +708,10 @@ std::string metricsJson(const SlamResult& r)
         {"landmarks_matched", std::to_string(r.landmarks_matched)},
         {"landmarks_missed", std::to_string(r.landmarks_missed)},
         {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
+        {"map_fit_rmse_m", num(r.map_fit_rmse_m)},
+        {"map_fit_matched", std::to_string(r.map_fit_matched)},
+        {"map_fit_missed", std::to_string(r.map_fit_missed)},
+        {"map_fit_spurious", std::to_string(r.map_fit_spurious)},
         {"peak_memory_mib", num(r.peak_memory_mib)},
         {"invalid_measurements", std::to_string(r.invalid_measurements)},
         {"underflow_steps", std::to_string(r.underflow_steps)},

@@ -81,6 +81,8 @@ struct FastSlamParticle
     TPose2D mean{0, 0, 0};
     Matrix3 meanCov = Matrix3::Zero();  //!< that Gaussian's covariance (FastSLAM 1.0: zero)
     SharedLandmarkMap landmarks;
+    /** tentative_hits: indices of the landmarks not yet confirmed (in creation order). */
+    std::vector<uint32_t> tentative;
 };
 
 /** Particle PDF over (robot pose, landmark map) for range-bearing FastSLAM.
@@ -178,10 +180,21 @@ public:
          * covariance) yet not associated; it is removed when its score drops below
          * existence_prune_below. A sensor without a maximum range gives no negative evidence. */
         bool landmark_existence = false;
+        /** Tentative landmarks (unknown associations only): a new landmark enters the map, and
+         * counts in the particle's weight and pose, only once it has been associated this many
+         * times within tentative_window steps of its creation; until then a measurement
+         * associated with it updates it but weighs as a new landmark and corrects no pose;
+         * unconfirmed when the window ends, it is removed. 0: every landmark is confirmed. */
+        unsigned tentative_hits = 0;
+        unsigned tentative_window = 10;  //!< steps a tentative landmark has to be confirmed
         double existence_hit = 1.0;
         double existence_miss = 1.0;
         double existence_max = 5.0;
         double existence_prune_below = 0.5;
+        /** landmark_existence: radius of the object each landmark is (a pole, a trunk), which
+         * hides the landmarks behind it from the sensor: no negative evidence for those [m];
+         * 0: nothing is hidden. */
+        double occluder_radius = 0;
 
         /** Degrees of freedom of the Student-t likelihood that weighs every associated
          * measurement (the same innovation covariance S as the Gaussian, heavier tails); 0:
@@ -330,13 +343,27 @@ private:
         size_t outliers = 0;           //!< (particle, measurement) outliers, not yet counted
     };
     SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
-    /** landmark_existence: + existence_hit for landmark i (seen this step). */
+    /** Landmark i was associated this step: its hit count (tentative_hits), its score
+     * (landmark_existence). */
     void markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const;
+    /** landmark_existence: + existence_hit for landmark i (seen this step). */
+    void updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const;
     /** landmark_existence: negative evidence for the landmarks in view of `views` that were not
      * seen, and removal of those that fall below the threshold; `before`: the map's size
      * before this step (newer landmarks were just created). Returns the count removed. */
     size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
                            Scratch& scratch) const;
+    /** tentative_hits: whether landmark i is not yet confirmed. */
+    bool isTentative(const FastSlamParticle& p, int i) const
+    {
+        return options.tentative_hits > 0 && i >= 0 && p.landmarks[i].hits < options.tentative_hits;
+    }
+    /** tentative_hits: removes the tentative landmarks whose window has ended. Returns the count
+     * removed. */
+    size_t expireTentative(FastSlamParticle& p, Scratch& scratch) const;
+    /** Removes the landmarks `indices` (sorted descending, unique) from p's map, keeping
+     * p.tentative's indices valid. */
+    static void eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices);
     /** m against landmark i seen from x (prediction, Q, likelihood with S including H_x
      * poseCov H_x^T when poseCov is given); false: CESLAM's visibility check skips it. */
     bool evaluateLandmark(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,

@@ -19,6 +19,9 @@ struct Landmark
     Matrix2 cov = Matrix2::Zero();   //!< covariance [m^2]
     int32_t id = -1;                 //!< observation ID when associations are known, else -1
     float existence = 0;  //!< existence log-odds score (FastSlamPdf::TOptions::landmark_existence)
+    uint32_t born = 0;    //!< the step it was created in
+    /** Associations since it was created (FastSlamPdf::TOptions::tentative_hits), saturating. */
+    uint16_t hits = 0;
 };
 
 /** A particle's landmark map. */

@@ -39,6 +39,23 @@ struct LandmarkMatching
 LandmarkMatching matchLandmarks(const std::vector<Vector2>& estimated,
                                 const std::vector<Vector2>& truth, double gate_m);
 
+/** Result of matchLandmarksFitted(). */
+struct FittedLandmarkMatching
+{
+    LandmarkMatching matching;  //!< of the fitted estimates
+    TPose2D fit{0, 0, 0};       //!< the SE(2) transform applied to the estimates
+};
+
+/** The estimated map's shape against the truth: the estimates moved by the rigid transform
+ * that fits them onto the true landmarks, then matched as matchLandmarks() does. The transform
+ * is found by alternating matching and a least-squares fit of the matched pairs (starting from
+ * the identity), until the pairs stop changing (at most 50 rounds); fewer than 2 pairs: no
+ * fit. A map that is rigidly displaced (from an error of the path it was built from) matches
+ * as well as one in place; one with duplicated or distorted parts does not.
+ * \throws std::invalid_argument unless gate_m is finite and > 0. */
+FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimated,
+                                            const std::vector<Vector2>& truth, double gate_m);
+
 /** NEES of a pose estimate: e^T P^-1 e with e = (dx, dy, wrapped dphi) = estimate - truth and
  * P the estimate's covariance [m^2, rad^2]. NaN if P (symmetrized) is not positive definite or
  * anything is not finite. Its expectation is 3 for a consistent estimator. */

@@ -48,6 +48,10 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     double landmark_gate = 1.0;  //!< [m] an estimate farther from every true landmark is spurious
     bool ground_truth_has_yaw = true;    //!< false: position only (GPS)
     std::string ground_truth_landmarks;  //!< true landmarks (optional), ground truth's frame
+    /** Landmarks of a reference solution (optional, e.g. Victoria Park's iSAM2 map; x y [ID]
+     * rows), in the filter's frame: the map is compared with them only after an SE(2) fit (the
+     * map_fit metrics). Not with ground_truth_landmarks. */
+    std::string reference_landmarks;
     /** Landmarks every particle starts with (optional; x y z type 0 0 ID, the filter's frame:
      * that of the first step), for localization in a known map. */
     std::string initial_map;
@@ -120,6 +124,12 @@ struct SlamResult
     double mean_nees = 0;        //!< over the steps with truth and a covariance; NaN: none
     double landmark_rmse_m = 0;  //!< after matching estimated to true landmarks; NaN: none
     size_t landmarks_matched = 0, landmarks_missed = 0, landmarks_spurious = 0;
+    /** The map against the true (or reference) landmarks after an SE(2) fit of the map
+     * (matchLandmarksFitted()): its shape, whatever the error of the path it was built from. */
+    double map_fit_rmse_m = 0;  //!< NaN: no landmarks to compare with, or none matched
+    size_t map_fit_matched = 0, map_fit_missed = 0, map_fit_spurious = 0;
+    /** Reference landmarks (reference_landmarks), in the estimates' frame; empty if none. */
+    std::vector<TrueLandmark> referenceLandmarks;
     double peak_memory_mib = 0;  //!< of the whole process after the run
     /** Measurements skipped as invalid: removed when the rawlog was read, plus those the
      * filter rejected under its overridden sensor limits. */
@@ -150,6 +160,7 @@ struct RunInputs
     std::vector<std::optional<TPose2D>> truth;
     std::string truthFormat;              //!< RobotPath | TUM
     std::vector<TrueLandmark> landmarks;  //!< true landmarks in the truth's frame, or empty
+    std::vector<TrueLandmark> reference;  //!< reference landmarks, the estimates' frame, or empty
     GroundTruthAlignment alignment = GroundTruthAlignment::None;
     bool truthHasYaw = true;
     std::string truthSource;  //!< names the truth in error messages
