@@ -98,6 +98,31 @@ TEST_CASE("kf-slam_demo: known association recovers exactly the 70 landmarks", "
     }
 }
 
+TEST_CASE(
+    "kf-slam_demo with IDs: FastSLAM 2.0's innovations are consistent (mean NIS near 2), "
+    "and carry_pose_covariance brings ACSLAM's towards it",
+    "[slam]")
+{
+    requireDemoDataset();
+    const auto nis = [](Algorithm a, bool carry)
+    {
+        SlamConfig c = demoConfig(a, 1);
+        c.slam.use_landmark_ids = true;
+        c.slam.carry_pose_covariance = carry;
+        return runSlam(c).mean_nis;
+    };
+    const double fs2 = nis(Algorithm::FastSLAM2, false);
+    CHECK(fs2 > 1.8);
+    CHECK(fs2 < 2.4);
+    const double acslam = nis(Algorithm::ACSLAM, false), carried = nis(Algorithm::ACSLAM, true);
+    INFO("ACSLAM mean NIS " << acslam << ", with carry_pose_covariance " << carried);
+    CHECK(acslam > 3.0);  // the covariance eq. 5 leaves is dropped: overconfident
+    CHECK(carried < 0.8 * acslam);
+    SlamConfig ekf = demoConfig(Algorithm::FastSLAM2, 1);
+    ekf.run.method = Method::MRPT_EKF;
+    CHECK(std::isnan(runSlam(ekf).mean_nis));  // not a particle filter's figure
+}
+
 TEST_CASE("same seed gives the same trajectory, another seed another", "[slam]")
 {
     requireDemoDataset();
@@ -602,6 +627,42 @@ TEST_CASE("landmark existence: a landmark hidden behind a nearer one gets no neg
         for (int k = 0; k < 6; k++)
             pf.executeOn(pdf, nullptr, measurementFrame({{3.0f, 0.0f, -1}}).get());
         CHECK(pdf.bestParticle().landmarks.size() == (occluder > 0 ? 2u : 1u));
+    }
+}
+
+TEST_CASE("carry_pose_covariance: without corrections the pose prior accumulates the motion's",
+          "[slam]")
+{
+    for (const Algorithm a : {Algorithm::CESLAM, Algorithm::ACSLAM})
+    {
+        INFO(mrpt::typemeta::TEnumType<Algorithm>::value2name(a));
+        for (const bool carry : {false, true})
+        {
+            INFO("carry_pose_covariance " << carry);
+            FastSlamPdf pdf(4);
+            pdf.options.algorithm = a;
+            pdf.options.carry_pose_covariance = carry;
+            mrpt::bayes::CParticleFilter pf;
+            pf.m_options.adaptiveSampleSize = true;
+            const auto forward = odometry(1.0, 0, 0);
+            std::vector<double> trace;
+            for (int k = 0; k < 3; k++)
+            {
+                pf.executeOn(pdf, forward.get(), measurementFrame({}).get());
+                trace.push_back(pdf.m_particles[0].d.meanCov.trace());
+            }
+            REQUIRE(trace[0] > 0);
+            if (carry)
+            {
+                CHECK(trace[1] > 1.9 * trace[0]);
+                CHECK(trace[2] > 2.8 * trace[0]);
+            }
+            else
+            {
+                CHECK(trace[1] == Approx(trace[0]));
+                CHECK(trace[2] == Approx(trace[0]));
+            }
+        }
     }
 }
 

@@ -42,6 +42,8 @@ void FastSlamPdf::reset(size_t numParticles)
     m_underflowSteps = 0;
     m_prunedLandmarks = 0;
     m_outliers = 0;
+    m_nisSum = 0;
+    m_nisCount = 0;
 }
 
 void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
@@ -197,15 +199,17 @@ bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
     return logLik >= options.association_threshold;
 }
 
-double FastSlamPdf::weightOf(const Association& a) const
+double FastSlamPdf::weightOf(const Association& a, Scratch& scratch) const
 {
+    scratch.nisSum += a.ll.mahalanobis2;
+    scratch.nisCount++;
     return robustLogLik(a.ll, options.likelihood_dof);
 }
 
 bool FastSlamPdf::notApplied(const Association& a, const Measurement& m, double& logLik) const
 {
     if (a.outlier)
-        logLik += weightOf(a);  // weighed all the same
+        logLik += robustLogLik(a.ll, options.likelihood_dof);  // weighed all the same
     else if (a.ambiguous)
         logLik += newLandmarkLogWeight(m);  // as a measurement no landmark explains
     return a.outlier || a.ambiguous;
@@ -584,7 +588,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                stepLogLik += isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a);
+                stepLogLik +=
+                    isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a, scratch);
                 p.landmarks.modify(a.index,
                                    [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
                 markSeen(p, a.index, scratch);
@@ -616,7 +621,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += newLandmarkLogWeight(m);
                     continue;
                 }
-                stepLogLik += weightOf(a);
+                stepLogLik += weightOf(a, scratch);
                 correctPose(pose, a.pred, a.Q, m.z);
             }
             p.pose = sampleGaussian(pose, rng);
@@ -637,6 +642,15 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
         case Algorithm::ACSLAM:
         {
             pose.mean = compose(p.pose, motion.sample(rng));
+            if (options.carry_pose_covariance)
+            {  // the last step's eq. 5 covariance, moved by the odometry (x' = x (+) u)
+                const TPose2D u = motion.mean();
+                const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
+                Matrix3 F = Matrix3::Identity();
+                F(0, 2) = -u.x * s - u.y * c;
+                F(1, 2) = u.x * c - u.y * s;
+                pose.cov += F * p.meanCov * F.transpose();
+            }
             const Matrix3* poseCov = options.pose_uncertainty_in_association ? &pose.cov : nullptr;
             planScan(scratch, p, pose.mean, poseCov, measurements, true);
             for (const uint32_t j : scratch.order)
@@ -654,7 +668,8 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                     stepLogLik += newLandmarkLogWeight(m);  // not yet evidence about the pose
                 else
                 {
-                    stepLogLik += weightOf(a);  // eq. 3, at the pose before this correction
+                    stepLogLik +=
+                        weightOf(a, scratch);  // eq. 3, at the pose before this correction
                     correctPose(pose, a.pred, a.Q, m.z);
                 }
                 updateLandmarkAt(p, a.index, pose.mean, m, scratch);
@@ -786,6 +801,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     {
         m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
         m_outliers += static_cast<double>(std::exchange(sc.outliers, 0)) / static_cast<double>(n);
+        m_nisSum += std::exchange(sc.nisSum, 0.0);
+        m_nisCount += std::exchange(sc.nisCount, 0);
     }
     m_steps++;
 }

@@ -30,6 +30,7 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     corrected_pose = readEnum(c, s, "corrected_pose", corrected_pose);
     pose_uncertainty_in_association =
         readBool(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association);
+    carry_pose_covariance = readBool(c, s, "carry_pose_covariance", carry_pose_covariance);
     min_particles = readUnsigned(c, s, "min_particles", min_particles);
     max_particles = readUnsigned(c, s, "max_particles", max_particles);
     tournament_size = readUnsigned(c, s, "tournament_size", tournament_size);
@@ -129,6 +130,9 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
     writeKey(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association,
              "CESLAM/ACSLAM: true: S = H_x Sigma_x H_x^T + H_m P H_m^T + R for association and "
              "weight; false: eq. 4 as printed (no pose term)");
+    writeKey(c, s, "carry_pose_covariance", carry_pose_covariance,
+             "CESLAM/ACSLAM: true: a step's pose prior adds the last step's eq. 5 covariance "
+             "(moved by the odometry); false: the motion's covariance alone (the paper)");
     writeKey(c, s, "preset", preset,
              "None | Paper (ACSLAM as the paper has it: resampling_schedule = EveryStep, "
              "resampling_selection = Tournament); applied first, the keys below override it");

@@ -402,6 +402,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
     r.invalid_measurements += pdf.invalidMeasurements();
     r.underflow_steps = pdf.underflowSteps();
     r.outlier_measurements = pdf.outlierMeasurements();
+    r.mean_nis = pdf.meanNis();
     r.landmarks = pdf.bestParticle().landmarks.toVector();
     for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
@@ -716,6 +717,7 @@ std::string metricsJson(const SlamResult& r)
         {"invalid_measurements", std::to_string(r.invalid_measurements)},
         {"underflow_steps", std::to_string(r.underflow_steps)},
         {"outlier_measurements", num(r.outlier_measurements)},
+        {"mean_nis", num(r.mean_nis)},
         {"note", quoted(r.note)},
     };
     std::string out = "{\n";

@@ -155,6 +155,11 @@ public:
          * eq. 4 for association and weight (the pose Gaussian that eq. 5 corrects). false: eq. 4
          * as printed, landmark and sensor noise only. */
         bool pose_uncertainty_in_association = true;
+        /** CESLAM/ACSLAM: a step's pose prior adds the last step's eq. 5 covariance, moved by
+         * the odometry, to the motion's, so that the uncertainty left after a correction (and
+         * that of steps without one) carries on (false: each step starts from the motion's
+         * covariance, as the paper does). */
+        bool carry_pose_covariance = false;
 
         /** Applied first when loading: a named set of the defaults below. */
         Preset preset = Preset::None;
@@ -267,6 +272,14 @@ public:
     /** Measurements with known landmark IDs whose innovation lay beyond the association gate,
      * so that they were not applied, summed over steps and averaged over the particles. */
     double outlierMeasurements() const { return m_outliers; }
+    /** Mean normalized innovation squared nu^T S^-1 nu of the associations that weighed the
+     * particles so far (all particles, S as the algorithm weighs with): 2 for a filter whose S
+     * is right, more for one that is overconfident. NaN before any. */
+    double meanNis() const
+    {
+        return m_nisCount ? m_nisSum / static_cast<double>(m_nisCount)
+                          : std::numeric_limits<double>::quiet_NaN();
+    }
     /** Steps so far in which every particle's likelihood underflowed (each step's weight
      * factor below exp(-744), zero as a double, or not finite). Log weights keep such a step
      * meaningful; if no weight is finite any more, all become equal. */
@@ -341,6 +354,8 @@ private:
         std::vector<uint32_t> pruned;  //!< landmarks to remove after this step
         size_t prunedTotal = 0;        //!< landmarks removed, not yet added to the total
         size_t outliers = 0;           //!< (particle, measurement) outliers, not yet counted
+        double nisSum = 0;             //!< meanNis(): not yet counted
+        size_t nisCount = 0;
     };
     SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
     /** Landmark i was associated this step: its hit count (tentative_hits), its score
@@ -391,8 +406,9 @@ private:
      * `logLik` and returns true. */
     bool notApplied(const Association& a, const Measurement& m, double& logLik) const;
     bool accepted(double logLik, double mahalanobis2) const;
-    /** The log weight factor of an associated measurement (robust when likelihood_dof > 0). */
-    double weightOf(const Association& a) const;
+    /** The log weight factor of an associated measurement (robust when likelihood_dof > 0),
+     * counted in meanNis(). */
+    double weightOf(const Association& a, Scratch& scratch) const;
     /** Per covariance tier of `map`, a radius about the measured point outside which no
      * landmark can pass the association gate; false: no finite bound (check all). */
     bool gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov, const Measurement& m,
@@ -416,6 +432,8 @@ private:
     size_t m_underflowSteps = 0;
     size_t m_prunedLandmarks = 0;
     double m_outliers = 0;
+    double m_nisSum = 0;
+    size_t m_nisCount = 0;
     double m_powFactor = 1;  //!< [PF_options] powFactor of the current step  //!< a step with
                              //!< measurements changed the weights since resampling
     /** With known associations every particle creates landmarks in the same order, so one

@@ -137,6 +137,8 @@ struct SlamResult
     size_t underflow_steps = 0;  //!< steps where every particle's likelihood underflowed
     /** Known-ID measurements beyond the gate (not applied), per particle on average. */
     double outlier_measurements = 0;
+    /** FastSlamPdf::meanNis(): about 2 when the filter's innovation covariance is right. */
+    double mean_nis = std::numeric_limits<double>::quiet_NaN();
     std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
 };
