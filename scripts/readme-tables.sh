@@ -3,7 +3,7 @@
 # that made it and the commit. Needs the imported datasets (bash scripts/import-datasets.sh).
 # Usage: bash scripts/readme-tables.sh [SECTION...]   (default: all sections, about 25 min here)
 # Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
-#           datasets ids phases mrclam-gaps soak bench
+#           datasets ids phases mrclam-gaps soak bench maps
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CLI=build/apps/acslam-cli/acslam-cli
@@ -74,6 +74,25 @@ if run mrclam-gaps; then
 fi
 if run soak; then
   table soak "$CLI" soak --ini ini/soak.ini --steps 1000000 --report-every 100000
+fi
+if run maps; then
+  # Landmark counts, spurious after the SE(2) map fit, RMSE: shipped, and each map mechanism.
+  ALL="$SIM ini/ACSLAM-kf-slam-demo.ini $MRCLAM ini/victoria-park.ini"
+  IDS="ini/long-loop.ini ini/paper-world.ini ini/bailey-densemap.ini ini/ACSLAM-kf-slam-demo.ini ini/mrclam-robot1.ini ini/mrclam-robot2.ini"
+  table maps-default bash scripts/seed-table.sh -t maps-default -a "FastSLAM2 ACSLAM" $ALL
+  table maps-tentative bash scripts/seed-table.sh -t maps-tentative -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.tentative_hits 2" $ALL
+  table maps-existence bash scripts/seed-table.sh -t maps-existence -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.landmark_existence true" -s "FastSLAM.occluder_radius 0.3" \
+    -s "FastSLAM.existence_miss 0.3" -s "FastSLAM.existence_max 20" $ALL
+  table maps-carry bash scripts/seed-table.sh -t maps-carry -a "ACSLAM CESLAM" \
+    -s "FastSLAM.carry_pose_covariance true" $ALL
+  table maps-ids bash scripts/seed-table.sh -t maps-ids -a "ACSLAM CESLAM FastSLAM2" \
+    -s "FastSLAM.use_landmark_ids true" $IDS
+  table maps-ids-carry bash scripts/seed-table.sh -t maps-ids-carry -a "ACSLAM CESLAM" \
+    -s "FastSLAM.use_landmark_ids true" -s "FastSLAM.carry_pose_covariance true" $IDS
+  compare maps-clutter ini/maps-clutter-compare.ini
+  table maps-soak "$CLI" soak --ini ini/soak.ini --steps 200000 --report-every 20000
 fi
 if run bench; then
   table bench build/bench/acslam_bench --part all --repeat 1
