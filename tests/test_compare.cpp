@@ -69,8 +69,9 @@ TEST_CASE("compare: every table row and figure, merge of shards equals the whole
     CHECK(contains(loc, "| 1.00 |"));  // the reference's own ratio
     for (const char* f :
          {"table_localization.csv", "table_runtime.csv", "runs.csv", "steps.csv",
-          "fig3_error_vs_step_tiny.png", "fig_particles_tiny.png", "fig2_tiny_ACSLAM.png",
-          "fig2_tiny_FastSLAM2_ACSLAM.png", "fig2_tiny_MRPT_EKF.png", "fig2_tiny_MRPT_RBPF.png"})
+          "fig3_error_vs_step_tiny.png", "fig_particles_tiny.png", "fig_accuracy_cpu_tiny.png",
+          "fig2_tiny_ACSLAM.png", "fig2_tiny_FastSLAM2_ACSLAM.png", "fig2_tiny_MRPT_EKF.png",
+          "fig2_tiny_MRPT_RBPF.png"})
     {
         INFO(f);
         CHECK(std::filesystem::file_size(dir + "/all/" + f) > 0);

@@ -104,7 +104,7 @@ TEST_CASE("INI errors name the section and key", "[options][bad-input]")
     CHECK(contains(errorOf("[PF_options]\nadaptiveSampleSize=false\n"),
                    "[PF_options] adaptiveSampleSize = false: must be true"));
     CHECK(contains(errorOf("[PF_options]\nsampleSize=100\n"),
-                   "[PF_options] sampleSize = 100: ACSLAM starts with"));
+                   "[PF_options] sampleSize = 100: the count rule starts with"));
     CHECK(contains(errorOf("[PF_options]\nBETA=2\n"), "BETA = 2: must be in [0, 1]"));
     CHECK(contains(errorOf("[SLAM_App]\nrandom_seed=-3\n"), "random_seed = -3"));
     CHECK(contains(errorOf(pf + "[FastSLAM]\nlandmark_existence = true\nuse_landmark_ids = true\n"),

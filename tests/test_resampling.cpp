@@ -5,7 +5,9 @@
  */
 #include <acslam/FastSlamPdf.h>
 #include <acslam/Resampling.h>
+#include <mrpt/config/CConfigFileMemory.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -94,7 +96,8 @@ TEST_CASE("systematic resampling: counts are floor/ceil of N w", "[resampling]")
         for (size_t i : idx) n.at(i)++;
         for (size_t i = 0; i < M; i++) CHECK(std::abs(n[i] - count * w[i]) < 1.0 + 1e-9);
     }
-    CHECK_THROWS(proportionalResampling(CParticleFilter::prResidual, logW, M, rng));
+    CHECK_THROWS(proportionalResampling(
+        static_cast<CParticleFilter::TParticleResamplingAlgorithm>(99), logW, M, rng));
 }
 
 namespace
@@ -112,6 +115,92 @@ FastSlamPdf makePdf(Algorithm a, const std::vector<double>& logW)
     return pdf;
 }
 }  // namespace
+
+TEST_CASE("residual resampling: floor(N w) copies of each, the rest in proportion", "[resampling]")
+{
+    mrpt::random::CRandomGenerator rng(5);
+    // Weights 0.5, 0.3, 0.2 to 10: exactly 5, 3 and 2 copies, nothing left to draw.
+    const std::vector<double> exact = {std::log(0.5), std::log(0.3), std::log(0.2)};
+    const auto out = proportionalResampling(CParticleFilter::prResidual, exact, 10, rng);
+    CHECK(out == std::vector<size_t>{0, 0, 0, 0, 0, 1, 1, 1, 2, 2});
+    // Weights 0.45, 0.35, 0.2 to 10: at least 4, 3 and 2 copies; the last one drawn.
+    const std::vector<double> rest = {std::log(0.45), std::log(0.35), std::log(0.2)};
+    for (int trial = 0; trial < 50; trial++)
+    {
+        const auto r = proportionalResampling(CParticleFilter::prResidual, rest, 10, rng);
+        REQUIRE(r.size() == 10);
+        CHECK(std::is_sorted(r.begin(), r.end()));
+        CHECK(std::count(r.begin(), r.end(), 0u) >= 4);
+        CHECK(std::count(r.begin(), r.end(), 1u) >= 3);
+        CHECK(std::count(r.begin(), r.end(), 2u) == 2);  // its remainder is 0
+    }
+}
+
+TEST_CASE("KLD-sampling count: Fox's bound, clamped, growing with the occupied bins",
+          "[resampling]")
+{
+    CHECK(particleCountFromKld(1, 0.05, 2.326, 7, 500) == 7);  // one bin: the minimum
+    // k = 2: (1 / 0.1) (1 - 2/9 + sqrt(2/9) 2.326)^3 = 65.9 -> 66.
+    const double a = 2.0 / 9.0;
+    CHECK(particleCountFromKld(2, 0.05, 2.326, 1, 500) ==
+          static_cast<size_t>(std::ceil(10 * std::pow(1 - a + std::sqrt(a) * 2.326, 3))));
+    CHECK(particleCountFromKld(2, 0.05, 2.326, 1, 500) == 66);
+    size_t last = 0;
+    for (size_t k = 2; k < 60; k++)
+    {
+        const size_t n = particleCountFromKld(k, 0.05, 2.326, 1, 100000);
+        CHECK(n > last);
+        last = n;
+    }
+    CHECK(particleCountFromKld(1000, 0.05, 2.326, 1, 300) == 300);  // the maximum
+    CHECK(particleCountFromKld(3, 0.5, 2.326, 12, 300) == 12);      // a loose bound
+    CHECK(particleCountFromKld(40, 0.05, 2.326, 1, 300) <= 300);
+}
+
+TEST_CASE("count_rule Kld: a spread set grows to its bound, a collapsed one shrinks to the minimum",
+          "[resampling]")
+{
+    CParticleFilter::TParticleFilterOptions pfOpts;
+    pfOpts.adaptiveSampleSize = true;
+    pfOpts.resamplingMethod = CParticleFilter::prSystematic;
+    FastSlamPdf pdf(20);
+    pdf.options.algorithm = Algorithm::FastSLAM2;
+    pdf.options.count_rule = CountRule::Kld;
+    pdf.options.min_particles = 5;
+    pdf.options.max_particles = 80;
+    pdf.options.resampling_schedule = ResamplingSchedule::EveryStep;
+    // Twenty particles in twenty bins (1 m apart, bins of 0.1 m): Fox's bound for k = 20.
+    for (size_t i = 0; i < 20; i++) pdf.m_particles[i].d.pose = {1.0 * i, 0, 0};
+    const size_t spread =
+        particleCountFromKld(20, pdf.options.kld_epsilon, pdf.options.kld_z,
+                             pdf.options.min_particles, pdf.options.max_particles);
+    CHECK(pdf.occupiedBins() == 20);
+    CHECK(pdf.nextParticleCount() == spread);
+    pdf.resample(pfOpts);
+    CHECK(pdf.particlesCount() == spread);
+    // All in one bin: the minimum.
+    for (auto& p : pdf.m_particles) p.d.pose = {0.5, 0.5, 0};
+    CHECK(pdf.occupiedBins() == 1);
+    pdf.resample(pfOpts);
+    CHECK(pdf.particlesCount() == 5);
+}
+
+TEST_CASE("presets Adaptive and Kld set their keys, which the INI's keys override", "[resampling]")
+{
+    FastSlamPdf::TOptions o;
+    o.loadFromConfigFile(mrpt::config::CConfigFileMemory("[FastSLAM]\npreset = Kld\n"), "FastSLAM");
+    CHECK(o.count_rule == CountRule::Kld);
+    CHECK(o.min_particles == 5);
+    CHECK(o.max_particles == 50);
+    CHECK(o.kld_epsilon == Approx(0.2));
+    o.loadFromConfigFile(
+        mrpt::config::CConfigFileMemory("[FastSLAM]\npreset = Adaptive\nmax_particles = 30\n"),
+        "FastSLAM");
+    CHECK(o.count_rule == CountRule::Ess);
+    CHECK(o.min_particles == 10);
+    CHECK(o.max_particles == 30);
+    CHECK(o.resampling_schedule == ResamplingSchedule::WhenEssLow);
+}
 
 TEST_CASE("ACSLAM resampling, Paper preset: every step to the ESS rule's count by tournament",
           "[resampling]")

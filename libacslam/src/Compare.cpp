@@ -11,12 +11,14 @@
 #include <mrpt/system/filesystem.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -633,6 +635,55 @@ std::string fixed(double x, const char* fmt = "%.3f")
     return a;
 }
 
+/** The accuracy-against-CPU figure's series for one dataset: one curve per algorithm run at
+ * several fixed counts (NAME@N, in increasing CPU), one point per other method; at the mean
+ * filter CPU (log10) the mean position RMSE, and +-1 std over the seeds as the band. */
+std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::string, Stat>>& byMethod,
+                                       const std::vector<std::string>& methods)
+{
+    std::vector<std::string> families;
+    std::map<std::string, std::vector<std::string>> members;
+    for (const auto& m : methods)
+    {
+        if (!byMethod.count(m)) continue;
+        const auto at = m.find('@');
+        const bool counted = at != std::string::npos && at + 1 < m.size() &&
+                             std::isdigit(static_cast<unsigned char>(m[at + 1]));
+        const std::string family = counted ? m.substr(0, at) + "@N" : m;
+        if (!members.count(family)) families.push_back(family);
+        members[family].push_back(m);
+    }
+    std::vector<Series> out;
+    for (const auto& f : families)
+    {
+        auto& ms = members[f];
+        std::sort(
+            ms.begin(), ms.end(),
+            [&](const std::string& a, const std::string& b)
+            { return byMethod[a]["filter_cpu_s"].mean() < byMethod[b]["filter_cpu_s"].mean(); });
+        Series s;
+        s.label = f;
+        if (ms.size() > 1)
+        {
+            s.label += " (N =";
+            for (const auto& m : ms) s.label += " " + m.substr(m.find('@') + 1);
+            s.label += ")";
+        }
+        for (const auto& m : ms)
+        {
+            auto& st = byMethod[m];
+            const double rmse = st["position_rmse_m"].mean(), sd = st["position_rmse_m"].stdev();
+            s.x.push_back(std::log10(st["filter_cpu_s"].mean()));
+            s.mean.push_back(rmse);
+            s.low.push_back(rmse - sd);
+            s.high.push_back(rmse + sd);
+        }
+        s.bandLabel = "+-1 std over seeds";
+        out.push_back(s);
+    }
+    return out;
+}
+
 void writeFile(const std::string& path, const std::string& text)
 {
     std::ofstream f(path);
@@ -801,7 +852,7 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
     }
     for (const auto& d : datasets)
     {
-        std::vector<Series> err;
+        std::vector<Series> err, counts;
         for (const auto& m : methods)
         {
             if (!per[d].count(m)) continue;
@@ -817,22 +868,32 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
             s.bandLabel =
                 "min..max over " + std::to_string(stats[d][m]["steps"].v.size()) + " seeds";
             err.push_back(s);
+            // The count of every method whose count changes (a count rule), and ACSLAM's ESS.
+            if (stats[d][m]["min_particles"].min() < stats[d][m]["max_particles"].max() ||
+                m == "ACSLAM")
+            {
+                Series count;
+                count.label = m + " particles";
+                for (const auto& k : ps.particles) count.mean.push_back(k.mean());
+                counts.push_back(count);
+            }
             if (m == "ACSLAM")
             {
-                Series count, ess;
-                count.label = "particles (mean over seeds)";
-                ess.label = "ESS after weighting (mean over seeds)";
-                for (size_t k = 0; k < ps.particles.size(); k++)
-                {
-                    count.mean.push_back(ps.particles[k].mean());
-                    ess.mean.push_back(ps.ess[k].mean());
-                }
-                drawLinePlot("ACSLAM particle count and ESS per step, " + d, "step", "particles",
-                             {count, ess}, outDir + "/fig_particles_" + fileSafe(d) + ".png");
+                Series ess;
+                ess.label = "ACSLAM ESS after weighting";
+                for (const auto& k : ps.ess) ess.mean.push_back(k.mean());
+                counts.push_back(ess);
             }
         }
+        if (!counts.empty())
+            drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles",
+                         counts, outDir + "/fig_particles_" + fileSafe(d) + ".png");
         drawLinePlot("Localization error per step, " + d, "step", "position error [m]", err,
                      outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png");
+        drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
+                     "filter CPU of a run [s], log10 scale", "position RMSE [m]",
+                     accuracyAgainstCpu(stats[d], methods),
+                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png");
         for (const auto& m : methods)
             for (const auto& dir : inputDirs)
             {

@@ -706,6 +706,34 @@ void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)
     m_particles = std::move(parts);
 }
 
+size_t FastSlamPdf::occupiedBins() const
+{
+    std::vector<std::array<int64_t, 3>> bins;
+    bins.reserve(m_particles.size());
+    for (const auto& p : m_particles)
+        bins.push_back({static_cast<int64_t>(std::floor(p.d.pose.x / options.kld_bin_xy)),
+                        static_cast<int64_t>(std::floor(p.d.pose.y / options.kld_bin_xy)),
+                        static_cast<int64_t>(std::floor(p.d.pose.phi / options.kld_bin_yaw))});
+    std::sort(bins.begin(), bins.end());
+    return static_cast<size_t>(std::unique(bins.begin(), bins.end()) - bins.begin());
+}
+
+size_t FastSlamPdf::nextParticleCount() const
+{
+    const size_t M = m_particles.size();
+    switch (options.effectiveCountRule())
+    {
+        case CountRule::Ess:
+            return particleCountFromEss(effectiveSampleSize(logWeights()), M, options.min_particles,
+                                        options.max_particles);
+        case CountRule::Kld:
+            return particleCountFromKld(occupiedBins(), options.kld_epsilon, options.kld_z,
+                                        options.min_particles, options.max_particles);
+        default:
+            return M;
+    }
+}
+
 void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts)
 {
     const std::vector<double> logW = logWeights();
@@ -713,11 +741,7 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     const size_t M = logW.size();
     if (options.resampling_schedule == ResamplingSchedule::WhenEssLow && ess >= pfOpts.BETA * M)
         return;
-    // ACSLAM: the ESS rule sets the next generation's count; the others keep theirs.
-    const size_t n =
-        options.algorithm == Algorithm::ACSLAM
-            ? particleCountFromEss(ess, M, options.min_particles, options.max_particles)
-            : M;
+    const size_t n = nextParticleCount();
     const std::vector<size_t> indices =
         options.resampling_selection == ResamplingSelection::Tournament
             ? tournamentSelection(logW, n, options.tournament_size, m_rng)

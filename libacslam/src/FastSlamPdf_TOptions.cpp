@@ -31,6 +31,16 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     pose_uncertainty_in_association =
         readBool(c, s, "pose_uncertainty_in_association", pose_uncertainty_in_association);
     carry_pose_covariance = readBool(c, s, "carry_pose_covariance", carry_pose_covariance);
+    count_rule = readEnum(c, s, "count_rule", count_rule);
+    kld_epsilon = readDouble(c, s, "kld_epsilon", kld_epsilon);
+    requireKey(kld_epsilon > 0 && kld_epsilon < 1, s, "kld_epsilon", kld_epsilon,
+               "must be in (0, 1)");
+    kld_z = readDouble(c, s, "kld_z", kld_z);
+    requireKey(kld_z > 0 && kld_z < 10, s, "kld_z", kld_z, "must be in (0, 10)");
+    kld_bin_xy = readDouble(c, s, "kld_bin_xy", kld_bin_xy);
+    requireKey(kld_bin_xy > 0, s, "kld_bin_xy", kld_bin_xy, "must be > 0");
+    kld_bin_yaw = readDegrees(c, s, "kld_bin_yaw_deg", kld_bin_yaw);
+    requireKey(kld_bin_yaw > 0, s, "kld_bin_yaw_deg", mrpt::RAD2DEG(kld_bin_yaw), "must be > 0");
     min_particles = readUnsigned(c, s, "min_particles", min_particles);
     max_particles = readUnsigned(c, s, "max_particles", max_particles);
     tournament_size = readUnsigned(c, s, "tournament_size", tournament_size);
@@ -93,10 +103,31 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
 void FastSlamPdf::TOptions::applyPreset(Preset p)
 {
     preset = p;
-    if (p == Preset::Paper)
+    switch (p)
     {
-        resampling_schedule = ResamplingSchedule::EveryStep;
-        resampling_selection = ResamplingSelection::Tournament;
+        case Preset::None:
+            break;
+        case Preset::Paper:
+            resampling_schedule = ResamplingSchedule::EveryStep;
+            resampling_selection = ResamplingSelection::Tournament;
+            break;
+        case Preset::Adaptive:
+            resampling_schedule = ResamplingSchedule::WhenEssLow;
+            resampling_selection = ResamplingSelection::Proportional;
+            count_rule = CountRule::Ess;
+            min_particles = 10;
+            max_particles = 20;
+            break;
+        case Preset::Kld:
+            resampling_schedule = ResamplingSchedule::WhenEssLow;
+            resampling_selection = ResamplingSelection::Proportional;
+            count_rule = CountRule::Kld;
+            kld_epsilon = 0.2;
+            kld_bin_xy = 0.2;
+            kld_bin_yaw = mrpt::DEG2RAD(5.0);
+            min_particles = 5;
+            max_particles = 50;
+            break;
     }
 }
 
@@ -135,15 +166,26 @@ void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
              "(moved by the odometry); false: the motion's covariance alone (the paper)");
     writeKey(c, s, "preset", preset,
              "None | Paper (ACSLAM as the paper has it: resampling_schedule = EveryStep, "
-             "resampling_selection = Tournament); applied first, the keys below override it");
+             "resampling_selection = Tournament) | Adaptive (the best adaptive configuration "
+             "measured: count_rule = Ess, 10..20, WhenEssLow, Proportional) | Kld "
+             "(KLD-sampling: epsilon 0.2, bins 0.2 m x 5 deg, 5..50); applied first, the keys "
+             "below override it");
     writeKey(c, s, "resampling_schedule", resampling_schedule,
              "WhenEssLow (resample when ESS < [PF_options] BETA * M) | EveryStep (after every "
              "step with measurements, as the paper's ACSLAM)");
     writeKey(c, s, "resampling_selection", resampling_selection,
              "Proportional ([PF_options] resamplingMethod) | Tournament (the heaviest of "
              "tournament_size drawn particles, as the paper's ACSLAM)");
-    writeKey(c, s, "min_particles", min_particles, "ACSLAM: fewest particles");
-    writeKey(c, s, "max_particles", max_particles, "ACSLAM: most particles");
+    writeKey(c, s, "count_rule", count_rule,
+             "the next generation's particle count, at each resampling: Auto (ACSLAM: Ess, "
+             "others: Fixed) | Fixed ([PF_options] sampleSize) | Ess (ACSLAM's rule) | Kld "
+             "(KLD-sampling, Fox 2003)");
+    writeKey(c, s, "min_particles", min_particles, "Ess, Kld: fewest particles");
+    writeKey(c, s, "max_particles", max_particles, "Ess, Kld: most particles");
+    writeKey(c, s, "kld_epsilon", kld_epsilon, "Kld: bound on the KL distance");
+    writeKey(c, s, "kld_z", kld_z, "Kld: upper 1 - delta normal quantile (2.326: delta 0.01)");
+    writeKey(c, s, "kld_bin_xy", kld_bin_xy, "Kld: histogram bin in x and y [m]");
+    writeDegrees(c, s, "kld_bin_yaw_deg", kld_bin_yaw, "Kld: histogram bin in heading [deg]");
     writeKey(c, s, "tournament_size", tournament_size,
              "Tournament: particles per tournament (k); the heaviest of k wins");
     writeKey(c, s, "num_threads", num_threads,

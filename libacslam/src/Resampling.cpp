@@ -73,7 +73,30 @@ std::vector<size_t> proportionalResampling(
 {
     using mrpt::bayes::CParticleFilter;
     if (logW.empty()) throw std::invalid_argument("proportionalResampling: no particles");
-    const auto w = normalizedWeights(logW);
+    auto w = normalizedWeights(logW);
+    std::vector<size_t> out;
+    out.reserve(count);
+    if (method == CParticleFilter::prResidual)
+    {  // floor(count w_i) copies of each, the rest multinomial on the remainders
+        double rest = 0;
+        for (size_t i = 0; i < w.size(); i++)
+        {
+            const auto copies = static_cast<size_t>(std::floor(count * w[i]));
+            out.insert(out.end(), copies, i);
+            w[i] = count * w[i] - static_cast<double>(copies);
+            rest += w[i];
+        }
+        if (out.size() >= count || !(rest > 0))
+        {
+            out.resize(count, out.empty() ? 0 : out.back());
+            std::sort(out.begin(), out.end());
+            return out;
+        }
+        for (double& x : w) x /= rest;
+        method = CParticleFilter::prMultinomial;
+    }
+    const size_t drawn = out.size();
+    count -= drawn;
     std::vector<double> cdf(w.size());
     std::partial_sum(w.begin(), w.end(), cdf.begin());
     cdf.back() = 1.0;
@@ -94,18 +117,25 @@ std::vector<size_t> proportionalResampling(
             break;
         }
         default:
-            throw std::invalid_argument(
-                "resamplingMethod: only prMultinomial, prStratified and prSystematic are "
-                "supported");
+            throw std::invalid_argument("resamplingMethod: unknown method");
     }
-    std::vector<size_t> out(count);
     size_t j = 0;
     for (size_t i = 0; i < count; i++)
     {
         while (j + 1 < cdf.size() && cdf[j] < u[i]) j++;
-        out[i] = j;
+        out.push_back(j);
     }
+    if (drawn > 0) std::sort(out.begin(), out.end());
     return out;
+}
+
+size_t particleCountFromKld(size_t bins, double epsilon, double z, size_t minCount, size_t maxCount)
+{
+    if (bins <= 1) return minCount;
+    const double k1 = static_cast<double>(bins - 1), a = 2.0 / (9.0 * k1);
+    const double n = k1 / (2.0 * epsilon) * std::pow(1.0 - a + std::sqrt(a) * z, 3);
+    if (!(n < static_cast<double>(maxCount))) return maxCount;
+    return std::clamp<size_t>(static_cast<size_t>(std::ceil(n)), minCount, maxCount);
 }
 
 }  // namespace acslam

@@ -190,11 +190,11 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
         requireKey(b.max_insertion_range > 0, s, "max_insertion_range", b.max_insertion_range,
                    "must be > 0");
     }
-    if (cfg.slam.algorithm == Algorithm::ACSLAM)
+    if (cfg.slam.effectiveCountRule() != CountRule::Fixed)
         detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
                                cfg.pf.sampleSize <= cfg.slam.max_particles,
                            kPfSection, "sampleSize", cfg.pf.sampleSize,
-                           "ACSLAM starts with sampleSize particles: must be within "
+                           "the count rule starts with sampleSize particles: must be within "
                            "[FastSLAM] min_particles..max_particles");
     return cfg;
 }

@@ -60,13 +60,30 @@ enum class ResamplingSelection
     Tournament     //!< the heaviest of tournament_size uniformly drawn particles, each time
 };
 
+/** How the next generation's particle count is chosen (at each resampling). */
+enum class CountRule
+{
+    Auto,   //!< ACSLAM: Ess; the others: Fixed
+    Fixed,  //!< the count stays ([PF_options] sampleSize)
+    Ess,    //!< ACSLAM's rule: linear in the ESS, max_particles at ESS 1, min_particles at M
+    /** KLD-sampling (Fox 2003): from the number of (x, y, heading) bins the particles occupy,
+     * kld_epsilon and kld_z, within [min_particles, max_particles]. */
+    Kld
+};
+
 /** Named sets of defaults, applied before the other [FastSLAM] keys (which override them). */
 enum class Preset
 {
     None,  //!< acslam's defaults
     /** ACSLAM as the paper describes it (and as acslam ran it before the accuracy work):
      * resampling_schedule = EveryStep, resampling_selection = Tournament. */
-    Paper
+    Paper,
+    /** The best adaptive configuration measured (issue 13, the same on every dataset): the
+     * ESS rule within 10..20, resampling when ESS < BETA M, in proportion to the weights. */
+    Adaptive,
+    /** KLD-sampling as measured against it: count_rule = Kld, kld_epsilon 0.2, bins 0.2 m x
+     * 5 deg, 5..50 particles, resampling when ESS < BETA M, in proportion to the weights. */
+    Kld
 };
 
 /** One particle's state: robot pose and its own landmark map (copy-on-write: copying a
@@ -122,6 +139,12 @@ public:
         /** Sets `preset` and the defaults it names (loadFromConfigFile() applies the INI's
          * preset first, then the other keys). */
         void applyPreset(Preset p);
+        /** count_rule with Auto resolved for the algorithm. */
+        CountRule effectiveCountRule() const
+        {
+            if (count_rule != CountRule::Auto) return count_rule;
+            return algorithm == Algorithm::ACSLAM ? CountRule::Ess : CountRule::Fixed;
+        }
 
         Algorithm algorithm = Algorithm::ACSLAM;
 
@@ -168,10 +191,15 @@ public:
         ResamplingSchedule resampling_schedule = ResamplingSchedule::WhenEssLow;
         ResamplingSelection resampling_selection = ResamplingSelection::Proportional;
 
-        // ACSLAM
-        unsigned min_particles = 10;   //!< lower bound of the particle count
-        unsigned max_particles = 20;   //!< upper bound of the particle count
-        unsigned tournament_size = 2;  //!< Tournament: particles drawn per tournament (k)
+        // The particle count
+        CountRule count_rule = CountRule::Auto;
+        unsigned min_particles = 10;  //!< lower bound of the particle count (Ess, Kld)
+        unsigned max_particles = 20;  //!< upper bound of the particle count (Ess, Kld)
+        double kld_epsilon = 0.05;    //!< Kld: the bound on the KL distance
+        double kld_z = 2.326;         //!< Kld: upper 1 - delta normal quantile (2.326: 0.99)
+        double kld_bin_xy = 0.1;      //!< Kld: bin side in x and y [m]
+        double kld_bin_yaw = 2 * M_PI / 180;  //!< Kld: bin in heading [rad]; INI key in degrees
+        unsigned tournament_size = 2;         //!< Tournament: particles drawn per tournament (k)
 
         /** 0: every particle in this thread from one random stream (as in all earlier
          * versions). N >= 1: N threads across particles, one random stream per particle slot,
@@ -248,6 +276,12 @@ public:
 
     /** Resamples now, as the next step would (see the class description). */
     void resample(const mrpt::bayes::CParticleFilter::TParticleFilterOptions& pfOpts);
+    /** The particle count the count rule gives for the next generation, from the current
+     * weights (ESS) and poses (KLD bins). */
+    size_t nextParticleCount() const;
+    /** The (x, y, heading) bins of kld_bin_xy x kld_bin_xy x kld_bin_yaw the particles'
+     * poses occupy. */
+    size_t occupiedBins() const;
 
     /** Heaviest particle. */
     const FastSlamParticle& bestParticle() const;
@@ -480,9 +514,18 @@ MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSelection::Proportional, "Proportional");
 MRPT_FILL_ENUM_CUSTOM_NAME(ResamplingSelection::Tournament, "Tournament");
 MRPT_ENUM_TYPE_END()
 
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::CountRule)
+MRPT_FILL_ENUM_CUSTOM_NAME(CountRule::Auto, "Auto");
+MRPT_FILL_ENUM_CUSTOM_NAME(CountRule::Fixed, "Fixed");
+MRPT_FILL_ENUM_CUSTOM_NAME(CountRule::Ess, "Ess");
+MRPT_FILL_ENUM_CUSTOM_NAME(CountRule::Kld, "Kld");
+MRPT_ENUM_TYPE_END()
+
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Preset)
 MRPT_FILL_ENUM_CUSTOM_NAME(Preset::None, "None");
 MRPT_FILL_ENUM_CUSTOM_NAME(Preset::Paper, "Paper");
+MRPT_FILL_ENUM_CUSTOM_NAME(Preset::Adaptive, "Adaptive");
+MRPT_FILL_ENUM_CUSTOM_NAME(Preset::Kld, "Kld");
 MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::CorrectedPose)

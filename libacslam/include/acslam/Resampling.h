@@ -28,10 +28,19 @@ size_t particleCountFromEss(double ess, size_t M, size_t minCount, size_t maxCou
 std::vector<size_t> tournamentSelection(const std::vector<double>& logW, size_t count, size_t k,
                                         mrpt::random::CRandomGenerator& rng);
 
-/** Weight-proportional resampling to `count` outputs (multinomial, stratified or systematic;
- * residual is not offered). */
+/** Weight-proportional resampling to `count` outputs, in increasing index order: multinomial,
+ * stratified, systematic, or residual (floor(count w_i) copies of each particle, the rest drawn
+ * multinomially in proportion to the remainders). */
 std::vector<size_t> proportionalResampling(
     mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm method,
     const std::vector<double>& logW, size_t count, mrpt::random::CRandomGenerator& rng);
+
+/** KLD-sampling's particle count (Fox, IJRR 2003) for a set that occupies `bins` histogram
+ * bins: the number of samples for which, with probability 1 - delta (z = the upper 1 - delta
+ * quantile of the standard normal), the Kullback-Leibler distance between the sample-based and
+ * the true distribution stays below epsilon: (k - 1) / (2 epsilon) {1 - 2 / (9 (k - 1)) +
+ * sqrt(2 / (9 (k - 1))) z}^3, rounded up, clamped to [minCount, maxCount]; one bin: minCount. */
+size_t particleCountFromKld(size_t bins, double epsilon, double z, size_t minCount,
+                            size_t maxCount);
 
 }  // namespace acslam
