@@ -85,22 +85,47 @@ IniFile loadIni(const std::string& path)
     return f;
 }
 
-/** Parses `acslam-cli COMMAND args...` with TCLAP (argv[0] then the command's arguments);
- * returns false when --help was given (usage printed to `out`). */
-bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first)
+/** The name a command's help and errors show: `acslam-cli COMMAND` (and a subcommand). */
+std::string commandName(const char* const* argv, int first)
+{
+    std::string name = "acslam-cli";
+    for (int i = 1; i < first; i++) name += std::string(" ") + argv[i];
+    return name;
+}
+
+/** Parses `acslam-cli COMMAND args...` with TCLAP (the command's name, then its arguments,
+ * from argv[first]); returns false when --help was given, with the usage text in `help`. */
+bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first,
+                  std::string& help)
 {
     ThrowingOutput output;
     delete cmd.getOutput();  // TCLAP's own default output: setOutput() would leak it
     cmd.setOutput(&output);
-    std::vector<const char*> args{argv[0]};
+    const std::string name = commandName(argv, first);
+    cmd.getProgramName() = name;  // TCLAP names the program only once it parses
+    std::vector<const char*> args{name.c_str()};
     for (int i = first; i < argc; i++) args.push_back(argv[i]);
     if (wantsHelp(argc, argv))
     {
+        // TCLAP prints its usage to std::cout: capture it, so that it goes to cliMain's `out`.
+        std::ostringstream text;
+        struct Restore
+        {
+            std::streambuf* previous;
+            ~Restore() { std::cout.rdbuf(previous); }
+        } restore{std::cout.rdbuf(text.rdbuf())};
         TCLAP::StdOutput().usage(cmd);
+        help = text.str();
         return false;
     }
     cmd.parse(static_cast<int>(args.size()), args.data());
     return true;
+}
+
+/** The job that prints a command's --help. */
+std::function<void(std::ostream&)> printHelp(const std::string& help)
+{
+    return [help](std::ostream& o) { o << help; };
 }
 
 std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
@@ -175,7 +200,8 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         "", "set", "'Section.key value': sets one INI key over the file (repeatable)", false,
         "SETTING", cmd);
     TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
 
     if (dump.getValue())
         return [](std::ostream& o)
@@ -240,7 +266,8 @@ std::function<void(std::ostream&)> parseSoak(int argc, const char* const* argv)
                                   false, 100000, "N", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "seed of the simulation and the filter", false,
                                       "", "N", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     const IniFile f = loadIni(ini.getValue());
     const auto s = parseSeed(seed);
     return [text = f.content.getContent(), dir = f.dir, s, n = steps.getValue(),
@@ -282,7 +309,8 @@ std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* ar
                                      true, "", "PREFIX", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "noise seed (overrides [Simulator] random_seed)",
                                       false, "", "N", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     const IniFile f = loadIni(ini.getValue());
     const auto s = parseSeed(seed);
     return [text = f.content.getContent(), dir = f.dir, s, prefix = out.getValue()](std::ostream& o)
@@ -341,7 +369,8 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
     TCLAP::ValueArg<double> carB("", "laser-left",
                                  "victoria-park: laser left of the car's centre line, b [m]", false,
                                  0, "M", cmd);
-    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
     const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
     {
         if (a.isSet() && !(a.getValue() > 0))
@@ -451,7 +480,8 @@ std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* a
     TCLAP::ValueArg<std::string> residuals(
         "", "residuals", "mrclam: also write every measurement's residual against Vicon (CSV)",
         false, "", "FILE", cmd);
-    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
     if (kind == "victoria-park")
     {
         if (robots.isSet()) throw std::invalid_argument("--robots: only for calibrate mrclam");
@@ -482,7 +512,8 @@ std::function<void(std::ostream&)> parseCompare(int argc, const char* const* arg
     TCLAP::ValueArg<std::string> shard(
         "", "shard", "run only shard K of N (jobs i with i mod N = K-1)", false, "1/1", "K/N", cmd);
     TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     IniFile f = loadIni(ini.getValue());
     if (seeds.isSet()) f.content.write("Compare", "seeds", seeds.getValue());
     const CompareOptions opts = CompareOptions::fromIni(f.content, f.dir);
@@ -504,7 +535,8 @@ std::function<void(std::ostream&)> parseMerge(int argc, const char* const* argv)
                                            false, "", "METHOD", cmd);
     TCLAP::UnlabeledMultiArg<std::string> dirs("dirs", "compare output folders (shards)", true,
                                                "DIR", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     std::string ref = reference.getValue();
     if (ref.empty())
     {
