@@ -182,12 +182,20 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
 std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
-    TCLAP::ValueArg<std::string> ini("", "ini", "INI file (MRPT dialect)", false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> ini(
+        "", "ini",
+        "INI file (MRPT dialect); without it every option keeps its default (ACSLAM, models "
+        "from the rawlog) and --rawlog is required",
+        false, "", "FILE", cmd);
     TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
                                         "", "FILE", cmd);
     TCLAP::ValueArg<std::string> gt("", "ground-truth",
                                     "robot-path ground truth (overrides [SLAM_App] ground_truth)",
                                     false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gtLandmarks(
+        "", "ground-truth-landmarks",
+        "true landmarks, x y z type 0 0 ID (overrides [SLAM_App] ground_truth_landmarks)", false,
+        "", "FILE", cmd);
     TCLAP::ValueArg<std::string> algorithm(
         "", "algorithm",
         "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
@@ -210,11 +218,20 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
             SlamConfig{}.saveToIni(ini);
             o << "# acslam-cli run: every option with its default.\n" << ini.getContent();
         };
-    if (!ini.isSet()) throw std::invalid_argument("run: --ini FILE is required");
+    if (!ini.isSet() && !rawlog.isSet())
+        throw std::invalid_argument("run: give --rawlog FILE, --ini FILE or both (try --help)");
     if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
-    IniFile f = loadIni(ini.getValue());
+    // Without an INI, the defaults: as MRPT's apps, the rawlog brings the sensor and motion
+    // models.
+    IniFile f;
+    if (ini.isSet())
+        f = loadIni(ini.getValue());
+    else
+        f.dir = mrpt::system::getcwd();
     if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
     if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
+    if (gtLandmarks.isSet())
+        f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
     if (algorithm.isSet() &&
         (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
         f.content.write("SLAM_App", "method", algorithm.getValue());
@@ -555,11 +572,13 @@ std::string SlamApp::usage()
     return "acslam-cli: particle-filter landmark SLAM (FastSLAM 1.0/2.0, CESLAM, ACSLAM) on MRPT\n"
            "\n"
            "Usage:\n"
-           "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
+           "  acslam-cli run [--ini FILE] [--rawlog FILE] [--ground-truth FILE]\n"
+           "                 [--ground-truth-landmarks FILE]\n"
            "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
-           "                 [--seed N]\n"
+           "                 [--seed N] [--set 'Section.key value']...\n"
            "                 --out DIR\n"
-           "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
+           "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
+           "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
            "      metrics.json and config.ini into DIR and prints the accuracy.\n"
            "  acslam-cli run --dump-defaults\n"
            "      Prints a commented INI with every option and its default.\n"
