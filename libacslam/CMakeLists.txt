@@ -18,6 +18,7 @@ add_library(acslam
   src/Compare.cpp
   src/Soak.cpp
   src/Figures.cpp
+  src/RunMap.cpp
   src/SlamApp.cpp
 )
 add_library(acslam::acslam ALIAS acslam)
@@ -26,7 +27,7 @@ target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
 target_include_directories(acslam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(acslam PUBLIC mrpt::slam mrpt::tclap Eigen3::Eigen)
+target_link_libraries(acslam PUBLIC mrpt::slam mrpt::opengl mrpt::tclap Eigen3::Eigen)
 # OpenCV draws the figures (Figures.cpp) and stays out of the public headers.
 target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

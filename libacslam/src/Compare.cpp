@@ -4,10 +4,9 @@
  */
 #include <acslam/Compare.h>
 #include <acslam/Figures.h>
+#include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
 #include <mrpt/config/CConfigFile.h>
-#include <mrpt/obs/CObservation2DRangeScan.h>
-#include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/system/filesystem.h>
 
 #include <algorithm>
@@ -225,47 +224,6 @@ void appendCsv(const std::string& path, const std::vector<std::string>& header,
     };
     if (fresh) line(header);
     for (const auto& r : rows) line(r);
-}
-
-/** The data of Fig. 2 for one run, in the estimates' frame. */
-MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::string& title)
-{
-    MapFigure f;
-    f.title = title;
-    for (const auto& g : r.groundTruth)
-        if (g) f.truePath.push_back(*g);
-    for (const auto& s : r.steps) f.estimatedPath.push_back(s.pose);
-    f.particles = r.finalParticles;
-    const bool haveTruth = !r.groundTruth.empty() && r.groundTruth.back();
-    f.robot = haveTruth ? *r.groundTruth.back() : r.steps.back().pose;
-    for (const auto& l : r.trueLandmarks) f.trueLandmarks.emplace_back(l.x, l.y);
-    f.estimatedLandmarks = r.landmarks;
-    f.note = r.note;
-    // The last step's rays from the robot: laser hits, or else the landmark measurements.
-    const auto& frame = *in.rawlog.steps.back().frame;
-    if (const auto scan = frame.getObservationByClass<mrpt::obs::CObservation2DRangeScan>())
-    {
-        const TPose2D l =
-            compose(f.robot, {scan->sensorPose.x(), scan->sensorPose.y(), scan->sensorPose.yaw()});
-        const size_t n = scan->getScanSize();
-        for (size_t i = 0; i < n; i++)
-        {
-            if (!scan->getScanRangeValidity(i)) continue;
-            const double a =
-                l.phi - scan->aperture / 2 + scan->aperture * i / std::max<size_t>(1, n - 1);
-            const double rr = scan->getScanRange(i);
-            f.sensorRays.emplace_back(l.x + rr * std::cos(a), l.y + rr * std::sin(a));
-        }
-    }
-    else if (const auto br = frame.getObservationByClass<mrpt::obs::CObservationBearingRange>())
-    {
-        const auto& sp = br->sensorLocationOnRobot;
-        const TPose2D s = compose(f.robot, {sp.x(), sp.y(), sp.yaw()});
-        for (const auto& m : br->sensedData)
-            f.sensorRays.emplace_back(s.x + m.range * std::cos(s.phi + m.yaw),
-                                      s.y + m.range * std::sin(s.phi + m.yaw));
-    }
-    return f;
 }
 
 void saveMapFigure(const MapFigure& f, const std::string& path)

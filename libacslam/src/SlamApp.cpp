@@ -5,6 +5,7 @@
 #include <acslam/Calibration.h>
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
+#include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
 #include <acslam/SlamRun.h>
@@ -253,8 +254,10 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
     return [cfg, outDir = out.getValue()](std::ostream& o)
     {
-        const SlamResult r = runSlam(cfg);
+        const RunInputs in = loadRunInputs(cfg);
+        const SlamResult r = runSlam(cfg, in);
         writeRunOutputs(r, outDir);
+        writeRunMap(r, in, outDir);
         o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
     };
 }
@@ -579,7 +582,8 @@ std::string SlamApp::usage()
            "                 --out DIR\n"
            "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
            "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
-           "      metrics.json and config.ini into DIR and prints the accuracy.\n"
+           "      metrics.json, config.ini, map.png and map.3Dscene (SceneViewer3D) into DIR\n"
+           "      and prints the accuracy.\n"
            "  acslam-cli run --dump-defaults\n"
            "      Prints a commented INI with every option and its default.\n"
            "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file test_run_map.cpp
+ * @brief map.png and map.3Dscene of a run: the scene read back with MRPT holds every object
+ * of Fig. 2, with one ellipse per landmark and one point per particle and true landmark.
+ */
+#include <acslam/GroundTruth.h>
+#include <acslam/RunMap.h>
+#include <acslam/SlamRun.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/opengl/CEllipsoid2D.h>
+#include <mrpt/opengl/CPointCloud.h>
+#include <mrpt/opengl/CSetOfLines.h>
+#include <mrpt/opengl/CSetOfObjects.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+
+#include "test_common.h"
+
+using namespace acslam;
+using namespace acslam::test;
+
+namespace
+{
+/** A .3Dscene read back as MRPT's SceneViewer3D reads it. */
+mrpt::opengl::COpenGLScene loadScene(const std::string& path)
+{
+    mrpt::opengl::COpenGLScene scene;
+    mrpt::io::CFileGZInputStream file(path);
+    auto in = mrpt::serialization::archiveFrom(file);
+    in >> scene;
+    return scene;
+}
+
+/** The names of the main viewport's objects. */
+std::multiset<std::string> names(mrpt::opengl::COpenGLScene& scene)
+{
+    std::multiset<std::string> out;
+    for (const auto& o : *scene.getViewport("main")) out.insert(o->getName());
+    return out;
+}
+
+template <typename T>
+std::shared_ptr<T> object(mrpt::opengl::COpenGLScene& scene, const char* name)
+{
+    auto o = std::dynamic_pointer_cast<T>(scene.getByName(name));
+    INFO(name);
+    REQUIRE(o);
+    return o;
+}
+}  // namespace
+
+TEST_CASE("run map: map.png and a map.3Dscene that MRPT reads back, object by object", "[map]")
+{
+    requireDemoDataset();
+    namespace so = scene_objects;
+    const std::string dir = tempDir("run_map");
+    const SlamConfig cfg = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(
+        "[SLAM_App]\nrawlog=" + kDemoRawlog + "\nground_truth=" + kDemoGroundTruth +
+        "\nground_truth_landmarks=" + std::string(ACSLAM_MRPT_DATASETS) +
+        "/kf-slam_demo_ground_truth.txt\n"));
+    const RunInputs in = loadRunInputs(cfg);
+    const SlamResult r = runSlam(cfg, in);
+    writeRunMap(r, in, dir);
+
+    const cv::Mat png = cv::imread(dir + "/map.png");
+    CHECK(png.cols == 900);
+    CHECK(png.rows > 200);
+
+    auto scene = loadScene(dir + "/map.3Dscene");
+    CHECK(names(scene) == std::multiset<std::string>{so::kGround, so::kSensorRays,
+                                                     so::kTrueLandmarks, so::kTruePath,
+                                                     so::kEstimatedPath, so::kEstimatedLandmarks,
+                                                     so::kParticles, so::kRobot});
+    CHECK(object<mrpt::opengl::CPointCloud>(scene, so::kTrueLandmarks)->size() == 70);
+    CHECK(object<mrpt::opengl::CPointCloud>(scene, so::kParticles)->size() ==
+          r.finalParticles.size());
+    CHECK(object<mrpt::opengl::CSetOfLines>(scene, so::kEstimatedPath)->size() ==
+          r.steps.size() - 1);
+    CHECK(object<mrpt::opengl::CSetOfLines>(scene, so::kTruePath)->size() == r.steps.size() - 1);
+    // One 95 % ellipse per estimated landmark, at its mean, and the means as points.
+    auto landmarks = object<mrpt::opengl::CSetOfObjects>(scene, so::kEstimatedLandmarks);
+    REQUIRE(!r.landmarks.empty());
+    size_t ellipses = 0;
+    for (const auto& o : *landmarks)
+        if (auto e = std::dynamic_pointer_cast<mrpt::opengl::CEllipsoid2D>(o))
+        {
+            const auto& l = r.landmarks[ellipses++];
+            CHECK(e->getCovMatrix()(0, 0) == Approx(l.cov(0, 0)));
+            CHECK(e->getQuantiles() == Approx(std::sqrt(kChi2_95_2dof)));
+        }
+    CHECK(ellipses == r.landmarks.size());
+    CHECK(landmarks->getByName("landmark_means"));
+
+    // Without ground truth: no true path, no true landmarks.
+    SlamConfig bare = cfg;
+    bare.run.ground_truth.clear();
+    bare.run.ground_truth_landmarks.clear();
+    const RunInputs bareIn = loadRunInputs(bare);
+    writeRunMap(runSlam(bare, bareIn), bareIn, dir);
+    auto bareScene = loadScene(dir + "/map.3Dscene");
+    CHECK(names(bareScene) ==
+          std::multiset<std::string>{so::kGround, so::kSensorRays, so::kEstimatedPath,
+                                     so::kEstimatedLandmarks, so::kParticles, so::kRobot});
+}
