@@ -19,6 +19,8 @@ add_library(acslam
   src/Soak.cpp
   src/Figures.cpp
   src/RunMap.cpp
+  src/ProgressLine.cpp
+  src/Interrupt.cpp
   src/SlamApp.cpp
 )
 add_library(acslam::acslam ALIAS acslam)

@@ -18,6 +18,7 @@ add_executable(acslam_tests
   test_calibration.cpp
   test_cli.cpp
   test_run_map.cpp
+  test_progress.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 # test_figures.cpp reads the PNGs back with cv::imread.

@@ -86,7 +86,8 @@ std::pair<TPose2D, Matrix3> weightedMeanAndCovariance(const mrpt::poses::CPose3D
 }
 }  // namespace
 
-BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
+BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options,
+                           const StepObserver& onStep)
 {
     mrpt::slam::CRangeBearingKFSLAM2D ekf;
     ekf.setVerbosityLevel(mrpt::system::LVL_ERROR);
@@ -131,6 +132,7 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
         ekf.getCurrentRobotPose(pose);
         run.path.push_back({pose.mean.x(), pose.mean.y(), pose.mean.phi()});
         run.path_cov.push_back(pose.cov.asEigen());
+        if (onStep && !onStep(run.path.size(), rawlog.steps.size())) break;
     }
     mrpt::poses::CPosePDFGaussian pose;
     std::vector<mrpt::math::TPoint2D> points;
@@ -149,7 +151,8 @@ BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options)
     return run;
 }
 
-BaselineRun runMrptRbpfSlam(const Rawlog& rawlog, const RbpfSlamOptions& options)
+BaselineRun runMrptRbpfSlam(const Rawlog& rawlog, const RbpfSlamOptions& options,
+                            const StepObserver& onStep)
 {
     if (options.particles == 0) throw std::invalid_argument("RBPF-SLAM: particles must be > 0");
     using mrpt::bayes::CParticleFilter;
@@ -227,6 +230,7 @@ BaselineRun runMrptRbpfSlam(const Rawlog& rawlog, const RbpfSlamOptions& options
         const auto [mean, cov] = weightedMeanAndCovariance(*pdf);
         run.path.push_back(mean);
         run.path_cov.push_back(cov);
+        if (onStep && !onStep(run.path.size(), rawlog.steps.size())) break;
     }
     return run;
 }

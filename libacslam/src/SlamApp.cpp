@@ -5,6 +5,7 @@
 #include <acslam/Calibration.h>
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
+#include <acslam/ProgressLine.h>
 #include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
@@ -255,7 +256,15 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     return [cfg, outDir = out.getValue()](std::ostream& o)
     {
         const RunInputs in = loadRunInputs(cfg);
-        const SlamResult r = runSlam(cfg, in);
+        // A progress line on a terminal once the run takes over a second, nothing otherwise.
+        ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
+        const SlamResult r = runSlam(cfg, in,
+                                     [&](size_t done, size_t total)
+                                     {
+                                         progress.update(done, total);
+                                         return true;
+                                     });
+        progress.finish();
         writeRunOutputs(r, outDir);
         writeRunMap(r, in, outDir);
         o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
@@ -583,7 +592,8 @@ std::string SlamApp::usage()
            "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
            "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
            "      metrics.json, config.ini, map.png and map.3Dscene (SceneViewer3D) into DIR\n"
-           "      and prints the accuracy.\n"
+           "      and prints the accuracy. On a terminal, a run over a second long shows a\n"
+           "      progress line with its ETA on stderr.\n"
            "  acslam-cli run --dump-defaults\n"
            "      Prints a commented INI with every option and its default.\n"
            "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"

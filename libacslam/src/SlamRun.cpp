@@ -280,7 +280,7 @@ double stepTime(const Step& step, size_t k)
 }
 
 /** One of MRPT's SLAM methods over every step. */
-SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
+SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog, const StepObserver& onStep)
 {
     SlamResult r;
     r.config = config;
@@ -289,12 +289,12 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
     BaselineRun b;
     size_t particles = 1;
     if (config.run.method == Method::MRPT_EKF)
-        b = runMrptEkfSlam(rawlog, config.ekf);
+        b = runMrptEkfSlam(rawlog, config.ekf, onStep);
     else
     {
         RbpfSlamOptions o = config.rbpf;
         o.random_seed = config.run.random_seed;
-        b = runMrptRbpfSlam(rawlog, o);
+        b = runMrptRbpfSlam(rawlog, o, onStep);
         particles = o.particles;
         if (!b.used_laser)
             r.note = "odometry only: no laser scans";  // MRPT's RBPF ignores bearing-range data
@@ -311,6 +311,7 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog)
         rec.landmarks = b.landmarks.size();
         r.steps.push_back(rec);
     }
+    r.complete = b.path.size() == rawlog.steps.size();
     r.landmarks = b.landmarks;
     r.filter_cpu_s = b.filter_cpu_s;
     r.mean_particles = static_cast<double>(particles);
@@ -332,9 +333,9 @@ ConfiguredFilter::ConfiguredFilter(const SlamConfig& config) : pdf(config.pf.sam
 
 namespace
 {
-SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
+SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepObserver& onStep)
 {
-    if (config.run.method != Method::FastSLAM) return runBaseline(config, rawlog);
+    if (config.run.method != Method::FastSLAM) return runBaseline(config, rawlog, onStep);
     SlamResult r;
     r.config = config;
     r.layout = toString(rawlog.layout);
@@ -389,6 +390,11 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog)
         r.min_particles = std::min(r.min_particles, rec.particles);
         r.max_particles = std::max(r.max_particles, rec.particles);
         r.steps.push_back(rec);
+        if (onStep && !onStep(k + 1, rawlog.steps.size()) && k + 1 < rawlog.steps.size())
+        {
+            r.complete = false;
+            break;
+        }
     }
     r.mean_particles = sumParticles / static_cast<double>(r.steps.size());
     r.invalid_measurements += pdf.invalidMeasurements();
@@ -574,16 +580,21 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
     return in;
 }
 
-SlamResult runSlam(const SlamConfig& config, const RunInputs& in)
+SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObserver& onStep)
 {
-    SlamResult r = runFilter(config, in.rawlog);
+    SlamResult r = runFilter(config, in.rawlog, onStep);
     r.invalid_measurements += in.rawlog.invalid_measurements;
-    if (!in.truth.empty())
+    // An incomplete run is evaluated over the steps it did, if the truth covers any of them.
+    std::vector<std::optional<TPose2D>> stepTruth = in.truth;
+    if (!r.complete) stepTruth.resize(std::min(stepTruth.size(), r.steps.size()));
+    if (!stepTruth.empty() &&
+        (r.complete || std::any_of(stepTruth.begin(), stepTruth.end(),
+                                   [](const auto& t) { return t.has_value(); })))
     {
         r.ground_truth_format = in.truthFormat;
         try
         {
-            evaluate(r, in.truth, in.alignment, in.truthHasYaw);
+            evaluate(r, stepTruth, in.alignment, in.truthHasYaw);
         }
         catch (const std::exception& e)
         {
@@ -667,6 +678,7 @@ std::string metricsJson(const SlamResult& r)
         {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.run.estimate))},
         {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
         {"steps", std::to_string(r.steps.size())},
+        {"complete", r.complete ? "true" : "false"},
         {"position_rmse_m", num(r.position_rmse_m)},
         {"mean_position_error_m", num(r.mean_position_error_m)},
         {"max_position_error_m", num(r.max_position_error_m)},

@@ -37,10 +37,12 @@ struct BaselineRun
     bool used_laser = false;         //!< RBPF: some frame held a CObservation2DRangeScan
 };
 
-/** mrpt::slam::CRangeBearingKFSLAM2D over every step of `rawlog`. A step without odometry
+/** mrpt::slam::CRangeBearingKFSLAM2D over every step of `rawlog` (or until `onStep` returns
+ * false: the path is then shorter). A step without odometry
  * (the first of an SF-first rawlog) is given a zero motion with a tiny covariance. path_cov is
  * the robot block of the EKF's covariance after each step. */
-BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options = {});
+BaselineRun runMrptEkfSlam(const Rawlog& rawlog, const EkfSlamOptions& options = {},
+                           const StepObserver& onStep = {});
 
 /** Options of the MRPT grid-map RBPF-SLAM baseline. Defaults follow MRPT's
  * config_files/rbpf-slam/gridmapping_optimal_sampling.ini (optimal sampling, likelihood field)
@@ -78,7 +80,8 @@ struct RbpfSlamOptions
     uint32_t random_seed = 1;  //!< MRPT's global generator is reseeded with it (fresh state)
 };
 
-/** mrpt::slam::CMetricMapBuilderRBPF with one COccupancyGridMap2D over every step of `rawlog`,
+/** mrpt::slam::CMetricMapBuilderRBPF with one COccupancyGridMap2D over every step of `rawlog`
+ * (or until `onStep` returns false),
  * in this thread (MRPT's random generator is thread_local and is replaced by a fresh one
  * seeded with random_seed, so that a run is reproducible; MRPT's logging is silenced).
  *
@@ -90,6 +93,7 @@ struct RbpfSlamOptions
  * getCurrentPoseEstimation() (heading: circular mean), path_cov their weighted covariance
  * about it (heading deviations wrapped), as FastSlamPdf::weightedMeanPose() and
  * weightedPoseCovariance() do; CPU time covers processActionObservation() alone. */
-BaselineRun runMrptRbpfSlam(const Rawlog& rawlog, const RbpfSlamOptions& options = {});
+BaselineRun runMrptRbpfSlam(const Rawlog& rawlog, const RbpfSlamOptions& options = {},
+                            const StepObserver& onStep = {});
 
 }  // namespace acslam

@@ -10,6 +10,7 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/system/datetime.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct Step
     mrpt::Clock::time_point timestamp;         //!< of the bearing-range observation
     size_t entry = 0;                          //!< rawlog entry (0-based) that made this step
 };
+
+/** Called after each step of a replay with the steps done and the rawlog's step count;
+ * returning false stops the replay there (its result is then incomplete). */
+using StepObserver = std::function<bool(size_t done, size_t total)>;
 
 /** How a rawlog orders its entries. */
 enum class RawlogLayout

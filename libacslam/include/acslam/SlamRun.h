@@ -129,6 +129,9 @@ struct SlamResult
     double outlier_measurements = 0;
     std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
+    /** false: stopped early (a StepObserver said so, e.g. on SIGINT): `steps` covers the first
+     * steps of the rawlog only, and the metrics those. */
+    bool complete = true;
 };
 
 /** acslam's filter as `config` sets it up: the PDF with [PF_options] sampleSize particles,
@@ -163,8 +166,11 @@ RunInputs loadRunInputs(const SlamConfig& config);
  * readRawlog() does. */
 RunInputs runInputsOf(const Dataset& dataset, const std::string& name);
 
-/** Runs the configured method over loaded inputs and evaluates it against their truth. */
-SlamResult runSlam(const SlamConfig& config, const RunInputs& inputs);
+/** Runs the configured method over loaded inputs and evaluates it against their truth.
+ * `onStep` is called after each step; when it returns false the run stops there (after at
+ * least one step) and is evaluated over the steps done, with `complete` false. */
+SlamResult runSlam(const SlamConfig& config, const RunInputs& inputs,
+                   const StepObserver& onStep = {});
 
 /** Runs the configured algorithm over the configured rawlog. Throws std::runtime_error or
  * std::invalid_argument with a message naming the file, entry or key on bad input. */
