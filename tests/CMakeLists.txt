@@ -19,6 +19,7 @@ add_executable(acslam_tests
   test_cli.cpp
   test_run_map.cpp
   test_progress.cpp
+  test_resume.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 # test_figures.cpp reads the PNGs back with cv::imread.
@@ -35,4 +36,7 @@ if(TARGET acslam-cli)
   add_test(NAME mrpt_apps_accept_simulated_rawlog
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mrpt_apps_accept_rawlog.sh
                    $<TARGET_FILE:acslam-cli> ${PROJECT_SOURCE_DIR})
+  # SIGINT / SIGTERM keep a run's outputs; an interrupted compare resumes to the same tables.
+  add_test(NAME interrupt_and_resume
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_resume.sh $<TARGET_FILE:acslam-cli>)
 endif()

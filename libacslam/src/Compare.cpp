@@ -4,6 +4,7 @@
  */
 #include <acslam/Compare.h>
 #include <acslam/Figures.h>
+#include <acslam/Interrupt.h>
 #include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
 #include <mrpt/config/CConfigFile.h>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -211,6 +213,9 @@ std::vector<std::string> runRow(const std::string& dataset, const std::string& m
             csvSafe(r.note)};
 }
 
+const std::vector<std::string> kStepColumns = {"dataset",          "method",    "seed", "step",
+                                               "position_error_m", "particles", "ess",  "cpu_s"};
+
 void appendCsv(const std::string& path, const std::vector<std::string>& header,
                const std::vector<std::vector<std::string>>& rows)
 {
@@ -289,6 +294,92 @@ std::string fileSafe(std::string s)
     for (char& c : s)
         if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
     return s;
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+    std::ofstream f(path);
+    f << text;
+    if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+/** The whole file, or "" if it cannot be read. */
+std::string readWhole(const std::string& path)
+{
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+/** A (dataset, seed) job of a comparison. */
+using JobKey = std::pair<std::string, uint32_t>;
+
+/** What decides a comparison's records: its methods, Fig. 2's seed, and each dataset's INI
+ * with its settings applied (seeds and shards only choose which jobs run). */
+std::string comparisonKey(const CompareOptions& o, uint32_t figureSeed)
+{
+    std::string key = "# acslam-cli compare: the records in this folder are of this comparison\n";
+    key += "figure_seed " + std::to_string(figureSeed) + "\nmethods";
+    for (const auto& m : o.methods) key += " " + m.label;
+    key += "\n";
+    for (const auto& d : o.datasets)
+        key += "\n# dataset " + d.name + (d.simulate ? " (simulated)" : "") + ", " + d.ini + "\n" +
+               d.loadIni().getContent() + "\n";
+    return key;
+}
+
+/** The complete lines of a CSV file split into fields, the header first; a last line without
+ * its newline (cut short by a kill) is left out. */
+std::vector<std::vector<std::string>> completeCsvLines(const std::string& path)
+{
+    const std::string text = readWhole(path);
+    std::vector<std::vector<std::string>> out;
+    size_t begin = 0;
+    for (size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1)
+        if (end > begin) out.push_back(splitCsv(text.substr(begin, end - begin)));
+    return out;
+}
+
+/** Keeps in outDir's runs.csv and steps.csv the rows of the jobs among `wanted` that every
+ * method of `o` completed, drops the others, and returns those jobs. */
+std::set<JobKey> keepCompleteJobs(const std::string& outDir, const CompareOptions& o,
+                                  const std::set<JobKey>& wanted)
+{
+    const std::string runsPath = outDir + "/runs.csv", stepsPath = outDir + "/steps.csv";
+    auto runs = completeCsvLines(runsPath);
+    auto steps = completeCsvLines(stepsPath);
+    std::set<JobKey> complete;
+    if (runs.empty() || runs[0] != kRunColumns || steps.empty() || steps[0] != kStepColumns)
+        return complete;
+    const auto jobOf = [](const std::vector<std::string>& row) {
+        return JobKey{row[0], static_cast<uint32_t>(std::strtoul(row[2].c_str(), nullptr, 10))};
+    };
+    std::map<JobKey, std::set<std::string>> methodsDone;
+    for (size_t i = 1; i < runs.size(); i++)
+        if (runs[i].size() == kRunColumns.size()) methodsDone[jobOf(runs[i])].insert(runs[i][1]);
+    for (const auto& [job, methods] : methodsDone)
+        if (wanted.count(job) && methods.size() == o.methods.size() &&
+            std::all_of(o.methods.begin(), o.methods.end(),
+                        [&](const MethodSpec& m) { return methods.count(m.label) > 0; }))
+            complete.insert(job);
+    // Rewritten with only those jobs' rows, in their order (a rename replaces each at once).
+    const auto rewrite = [&](const std::string& path, std::vector<std::vector<std::string>>& rows)
+    {
+        std::ostringstream text;
+        for (size_t i = 0; i < rows.size(); i++)
+        {
+            if (i > 0 && (rows[i].size() != rows[0].size() || !complete.count(jobOf(rows[i]))))
+                continue;
+            for (size_t j = 0; j < rows[i].size(); j++) text << (j ? "," : "") << rows[i][j];
+            text << "\n";
+        }
+        writeFile(path + ".tmp", text.str());
+        std::filesystem::rename(path + ".tmp", path);
+    };
+    rewrite(stepsPath, steps);
+    rewrite(runsPath, runs);
+    return complete;
 }
 
 std::string duration(double s)
@@ -411,11 +502,10 @@ Shard Shard::parse(const std::string& text)
 // Running
 // ---------------------------------------------------------------------------------------------
 std::string runComparison(const CompareOptions& o, const Shard& shard, const std::string& outDir,
-                          std::ostream& progress, bool progressBar)
+                          std::ostream& progress, bool progressBar, bool resume)
 {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(outDir) / "maps");
-    for (const char* f : {"runs.csv", "steps.csv"}) fs::remove(fs::path(outDir) / f);
     {
         std::ofstream f(outDir + "/reference.txt");
         f << o.reference << "\n";
@@ -430,9 +520,27 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
     for (size_t d = 0; d < o.datasets.size(); d++)
         for (uint32_t s = o.first_seed; s <= o.last_seed; s++, index++)
             if (index % shard.count == shard.index - 1) jobs.push_back({d, s});
+    // Fig. 2's seed, within the seeds run (--seeds may have moved them).
+    const uint32_t figureSeed = o.figure_seed >= o.first_seed && o.figure_seed <= o.last_seed
+                                    ? o.figure_seed
+                                    : o.first_seed;
+
+    // The jobs already complete in outDir from the same comparison (resume), or none.
+    std::set<JobKey> wanted, complete;
+    for (const Job& job : jobs) wanted.insert({o.datasets[job.dataset].name, job.seed});
+    const std::string key = comparisonKey(o, figureSeed);
+    const std::string keyPath = outDir + "/compare-key.txt";
+    if (resume && readWhole(keyPath) == key)
+        complete = keepCompleteJobs(outDir, o, wanted);
+    else
+        for (const char* f : {"runs.csv", "steps.csv"}) fs::remove(fs::path(outDir) / f);
+    writeFile(keyPath, key);
+    if (!complete.empty())
+        progress << "compare: resuming in " << outDir << ": " << complete.size() << " of "
+                 << jobs.size() << " (dataset, seed) jobs already complete\n";
 
     const size_t total = jobs.size() * o.methods.size();
-    size_t done = 0;
+    size_t done = complete.size() * o.methods.size();
     const auto t0 = std::chrono::steady_clock::now();
     const auto report = [&](const std::string& what)
     {
@@ -447,10 +555,6 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                  << std::flush;
     };
 
-    // Fig. 2's seed, within the seeds run (--seeds may have moved them).
-    const uint32_t figureSeed = o.figure_seed >= o.first_seed && o.figure_seed <= o.last_seed
-                                    ? o.figure_seed
-                                    : o.first_seed;
     std::vector<SlamConfig> base(o.datasets.size());
     std::vector<std::optional<RunInputs>> replay(o.datasets.size());
     for (size_t d = 0; d < o.datasets.size(); d++)
@@ -458,9 +562,24 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
         base[d] = SlamConfig::fromIni(o.datasets[d].loadIni(),
                                       mrpt::system::extractFileDirectory(o.datasets[d].ini));
     }
+    const StepObserver keepGoing = [](size_t, size_t) { return !interruptRequested(); };
+    const auto stop = [&]
+    {
+        if (progressBar) progress << "\n";
+        const int sig = interruptSignal();
+        throw Interrupted(std::string(sig == SIGTERM  ? "SIGTERM"
+                                      : sig == SIGINT ? "SIGINT"
+                                                      : "stop") +
+                              ": " + std::to_string(complete.size()) + " of " +
+                              std::to_string(jobs.size()) + " (dataset, seed) jobs complete in " +
+                              outDir + " (no tables yet); the same command resumes",
+                          sig);
+    };
     for (const Job& job : jobs)
     {
         const DatasetSpec& ds = o.datasets[job.dataset];
+        if (complete.count({ds.name, job.seed})) continue;
+        if (interruptRequested()) stop();
         RunInputs simulated;
         const RunInputs* in = nullptr;
         if (ds.simulate)
@@ -506,7 +625,8 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                     c.rbpf.particles = static_cast<unsigned>(
                         std::max(1.0, std::round(meanParticles[m.particlesFrom])));
             }
-            const SlamResult r = runSlam(c, *in);
+            const SlamResult r = runSlam(c, *in, keepGoing);
+            if (!r.complete) stop();  // the job's records so far are dropped
             meanParticles[m.label] = r.mean_particles;
             runs.push_back(runRow(ds.name, m.label, job.seed, r));
             for (size_t k = 0; k < r.steps.size(); k++)
@@ -523,11 +643,10 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
                     outDir + "/maps/" + fileSafe(ds.name) + "__" + fileSafe(m.label) + ".txt");
             done++;
         }
+        // steps.csv first: a job is complete once its rows are in runs.csv.
+        appendCsv(outDir + "/steps.csv", kStepColumns, steps);
         appendCsv(outDir + "/runs.csv", kRunColumns, runs);
-        appendCsv(
-            outDir + "/steps.csv",
-            {"dataset", "method", "seed", "step", "position_error_m", "particles", "ess", "cpu_s"},
-            steps);
+        complete.insert({ds.name, job.seed});
     }
     report("done");
     if (progressBar) progress << "\n";
@@ -582,12 +701,6 @@ std::string fixed(double x, const char* fmt = "%.3f")
     return a;
 }
 
-void writeFile(const std::string& path, const std::string& text)
-{
-    std::ofstream f(path);
-    f << text;
-    if (!f) throw std::runtime_error(path + ": cannot write");
-}
 }  // namespace
 
 std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,

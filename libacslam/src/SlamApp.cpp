@@ -5,6 +5,7 @@
 #include <acslam/Calibration.h>
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
+#include <acslam/Interrupt.h>
 #include <acslam/ProgressLine.h>
 #include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
@@ -19,6 +20,7 @@
 #include <unistd.h>
 #include <array>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -128,6 +130,13 @@ bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int fi
 std::function<void(std::ostream&)> printHelp(const std::string& help)
 {
     return [help](std::ostream& o) { o << help; };
+}
+
+std::string signalName(int signal)
+{
+    if (signal == SIGINT) return "SIGINT";
+    if (signal == SIGTERM) return "SIGTERM";
+    return signal > 0 ? "signal " + std::to_string(signal) : "interrupt";
 }
 
 std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
@@ -255,6 +264,8 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
     return [cfg, outDir = out.getValue()](std::ostream& o)
     {
+        // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
+        installInterruptHandlers();
         const RunInputs in = loadRunInputs(cfg);
         // A progress line on a terminal once the run takes over a second, nothing otherwise.
         ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
@@ -262,12 +273,19 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
                                      [&](size_t done, size_t total)
                                      {
                                          progress.update(done, total);
-                                         return true;
+                                         return !interruptRequested();
                                      });
         progress.finish();
         writeRunOutputs(r, outDir);
         writeRunMap(r, in, outDir);
         o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
+        if (!r.complete)
+            throw Interrupted(signalName(interruptSignal()) + " after step " +
+                                  std::to_string(r.steps.size()) + " of " +
+                                  std::to_string(in.rawlog.steps.size()) +
+                                  ": the outputs so far are in " + outDir +
+                                  " (metrics.json: \"complete\": false)",
+                              interruptSignal());
     };
 }
 
@@ -541,15 +559,21 @@ std::function<void(std::ostream&)> parseCompare(int argc, const char* const* arg
     TCLAP::ValueArg<std::string> shard(
         "", "shard", "run only shard K of N (jobs i with i mod N = K-1)", false, "1/1", "K/N", cmd);
     TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
+    TCLAP::SwitchArg restart(
+        "", "restart",
+        "start afresh: without it, the (dataset, seed) jobs already complete in DIR from the "
+        "same comparison are kept (an interrupted compare resumes)",
+        cmd);
     std::string help;
     if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     IniFile f = loadIni(ini.getValue());
     if (seeds.isSet()) f.content.write("Compare", "seeds", seeds.getValue());
     const CompareOptions opts = CompareOptions::fromIni(f.content, f.dir);
     const Shard sh = Shard::parse(shard.getValue());
-    return [opts, sh, dir = out.getValue()](std::ostream& o)
+    return [opts, sh, dir = out.getValue(), resume = !restart.getValue()](std::ostream& o)
     {
-        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0)
+        installInterruptHandlers();  // SIGINT / SIGTERM: the job under way is dropped
+        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0, resume)
           << "tables and figures in " << dir << "\n";
     };
 }
@@ -604,14 +628,19 @@ std::string SlamApp::usage()
            "  acslam-cli calibrate victoria-park --dir DIR\n"
            "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5] [--residuals FILE]\n"
            "      Reproduces the import defaults that came from fits of the raw data (Markdown).\n"
-           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] --out DIR\n"
+           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] [--restart] --out DIR\n"
            "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
+           "      Jobs already complete in DIR (same comparison) are kept: rerun to resume.\n"
            "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
            "      The tables and figures of several compare shards together.\n"
            "  acslam-cli soak --ini FILE [--steps N] [--report-every N] [--seed N]\n"
            "      A long simulated run that keeps nothing; prints memory and map size (CSV).\n"
            "  acslam-cli COMMAND --help\n"
-           "      Options of one command.\n";
+           "      Options of one command.\n"
+           "\n"
+           "SIGINT or SIGTERM (once) stops run after its current step, writing the outputs so\n"
+           "far, and compare after its current run, keeping the jobs complete; either then exits\n"
+           "with 128 + the signal (130, 143). A second signal ends the process at once.\n";
 }
 
 void SlamApp::initialize(int argc, const char* const* argv)
@@ -651,6 +680,11 @@ int cliMain(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         app.initialize(argc, argv);
         app.run(out);
         return 0;
+    }
+    catch (const Interrupted& e)
+    {
+        err << "acslam-cli: interrupted: " << e.what() << "\n";
+        return e.exitCode();
     }
     catch (const std::exception& e)
     {

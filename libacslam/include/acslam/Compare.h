@@ -71,9 +71,22 @@ struct Shard
 /** Runs every (dataset, seed) job of `shard`, every method on it, writing into `outDir`:
  * runs.csv, steps.csv and the Fig. 2 data of figure_seed (maps/), then the tables and
  * figures (see renderReport). With `progressBar`, a bar with the runs done and the ETA is
- * redrawn on `progress` (meant for a terminal). Returns the localization table (Markdown). */
+ * redrawn on `progress` (meant for a terminal). Returns the localization table (Markdown).
+ *
+ * A job's records are appended once all its methods have run (steps.csv, then runs.csv), and
+ * compare-key.txt in `outDir` identifies the comparison (its methods, figure seed and each
+ * dataset's INI with its settings). With `resume`, when that key matches, the jobs already
+ * complete in runs.csv are kept and skipped (rows of unfinished jobs are dropped), so that a
+ * comparison stopped at any point and run again ends with the same records as one that never
+ * stopped; a line on `progress` says how many were kept. Otherwise, or when the key differs,
+ * it starts afresh.
+ *
+ * Stops when interruptRequested() (SIGINT / SIGTERM once installInterruptHandlers() ran): the
+ * run under way stops after its step and its job is dropped; then throws Interrupted, without
+ * tables. */
 std::string runComparison(const CompareOptions& options, const Shard& shard,
-                          const std::string& outDir, std::ostream& progress, bool progressBar);
+                          const std::string& outDir, std::ostream& progress, bool progressBar,
+                          bool resume = true);
 
 /** Rebuilds table_localization.{md,csv}, table_runtime.{md,csv} and the figures in `outDir`
  * (fig2_DATASET_METHOD.png, fig3_error_vs_step_DATASET.png, fig_particles_DATASET.png)
