@@ -3,6 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-packages.sh cmake ninja-build g++ libmrpt-dev mrpt-common mrpt-apps \
-    libeigen3-dev libopencv-dev catch2
+    libeigen3-dev libopencv-dev catch2 parallel
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j2

@@ -39,4 +39,7 @@ if(TARGET acslam-cli)
   # SIGINT / SIGTERM keep a run's outputs; an interrupted compare resumes to the same tables.
   add_test(NAME interrupt_and_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_resume.sh $<TARGET_FILE:acslam-cli>)
+  # compare as shards under GNU parallel (Debian package parallel), merged = the whole run.
+  add_test(NAME compare_shards_under_gnu_parallel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_shards.sh $<TARGET_FILE:acslam-cli>)
 endif()
