@@ -44,6 +44,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp only
 
 add_subdirectory(libacslam)
+
+# find_package(acslam) for others: acslamConfig.cmake (finds the dependencies, then the
+# exported targets of libacslam/CMakeLists.txt) and its version file (0.x: same minor).
+include(CMakePackageConfigHelpers)
+set(ACSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)
+configure_package_config_file(cmake/acslamConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/acslamConfig.cmake INSTALL_DESTINATION ${ACSLAM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/acslamConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acslamConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/acslamConfigVersion.cmake
+        DESTINATION ${ACSLAM_CMAKE_DIR})
 if(ACSLAM_BUILD_APPS)
   add_subdirectory(apps/acslam-cli)
 endif()

@@ -43,3 +43,8 @@ if(TARGET acslam-cli)
   add_test(NAME compare_shards_under_gnu_parallel
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_shards.sh $<TARGET_FILE:acslam-cli>)
 endif()
+# The installed package, found and linked by a project outside the tree (tests/consumer).
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${CMAKE_COMMAND}
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
+                 $<IF:$<BOOL:${ACSLAM_SANITIZE}>,ON,OFF>)
