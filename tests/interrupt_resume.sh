@@ -9,6 +9,7 @@
 # Usage: interrupt_resume.sh ACSLAM_CLI
 set -euo pipefail
 cli=$1
+cli_exe=$(readlink -f "$cli")
 data=/usr/share/mrpt/datasets
 rawlog=$data/kf-slam_demo.rawlog gt=$data/kf-slam_demo_ground_truth_robot_path.txt
 [ -f "$rawlog" ] || { echo "needs $rawlog (apt-get install mrpt-common)"; exit 1; }
@@ -17,12 +18,15 @@ trap 'rm -rf "$work"' EXIT
 set -m  # job control: a background job of a non-interactive shell would ignore SIGINT
 
 fail() { echo "FAIL: $*"; exit 1; }
-# Waits until process $1 catches signal number $2 (bit $2 - 1 of SigCgt).
+# Waits until process $1, once it runs acslam-cli (not the shell forked to start it), catches
+# signal number $2 (bit $2 - 1 of SigCgt).
 wait_for_handler() {
     local mask
     for _ in $(seq 1 6000); do
-        mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null || true)
-        [ -n "$mask" ] && (((0x$mask >> ($2 - 1)) & 1)) && return 0
+        if [ "$(readlink "/proc/$1/exe" 2>/dev/null)" = "$cli_exe" ]; then
+            mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null || true)
+            [ -n "$mask" ] && (((0x$mask >> ($2 - 1)) & 1)) && return 0
+        fi
         sleep 0.01
     done
     fail "process $1 never installed a handler for signal $2"
