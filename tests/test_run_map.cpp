@@ -8,7 +8,6 @@
 #include <acslam/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/opengl/CEllipsoid2D.h>
 #include <mrpt/opengl/CPointCloud.h>
 #include <mrpt/opengl/CSetOfLines.h>
 #include <mrpt/opengl/CSetOfObjects.h>
@@ -80,19 +79,29 @@ TEST_CASE("run map: map.png and a map.3Dscene that MRPT reads back, object by ob
     CHECK(object<mrpt::opengl::CSetOfLines>(scene, so::kEstimatedPath)->size() ==
           r.steps.size() - 1);
     CHECK(object<mrpt::opengl::CSetOfLines>(scene, so::kTruePath)->size() == r.steps.size() - 1);
-    // One 95 % ellipse per estimated landmark, at its mean, and the means as points.
+    // One 95 % ellipse per estimated landmark, around its mean, and the means as points.
     auto landmarks = object<mrpt::opengl::CSetOfObjects>(scene, so::kEstimatedLandmarks);
     REQUIRE(!r.landmarks.empty());
     size_t ellipses = 0;
     for (const auto& o : *landmarks)
-        if (auto e = std::dynamic_pointer_cast<mrpt::opengl::CEllipsoid2D>(o))
+        if (o->getName() == so::kLandmarkEllipse)
         {
+            const auto e = std::dynamic_pointer_cast<mrpt::opengl::CSetOfLines>(o);
+            REQUIRE(e);
+            REQUIRE(e->size() == so::kEllipseSegments);
             const auto& l = r.landmarks[ellipses++];
-            CHECK(e->getCovMatrix()(0, 0) == Approx(l.cov(0, 0)));
-            CHECK(e->getQuantiles() == Approx(std::sqrt(kChi2_95_2dof)));
+            const EllipseAxes axes = ellipse95(l.cov);
+            // The first vertex is the end of the major axis.
+            double x0, y0, z0, x1, y1, z1;
+            e->getLineByIndex(0, x0, y0, z0, x1, y1, z1);
+            CHECK(std::hypot(x0 - l.mean.x(), y0 - l.mean.y()) == Approx(axes.major).epsilon(1e-4));
+            CHECK(z0 == 0);
         }
     CHECK(ellipses == r.landmarks.size());
-    CHECK(landmarks->getByName("landmark_means"));
+    const auto means = std::dynamic_pointer_cast<mrpt::opengl::CPointCloud>(
+        landmarks->getByName(so::kLandmarkMeans));
+    REQUIRE(means);
+    CHECK(means->size() == r.landmarks.size());
 
     // Without ground truth: no true path, no true landmarks.
     SlamConfig bare = cfg;

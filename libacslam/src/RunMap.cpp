@@ -6,7 +6,6 @@
 #include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationBearingRange.h>
-#include <mrpt/opengl/CEllipsoid2D.h>
 #include <mrpt/opengl/CGridPlaneXY.h>
 #include <mrpt/opengl/CPointCloud.h>
 #include <mrpt/opengl/CSetOfLines.h>
@@ -92,6 +91,24 @@ CSetOfLines::Ptr pathLines(const std::vector<TPose2D>& path, const Rgb& c, const
     paint(*lines, c, name);
     return lines;
 }
+/** A landmark's 95 % ellipse, as Fig. 2 draws it, as a closed polygon of kEllipseSegments.
+ * (Not CEllipsoid2D: MRPT 2.5.8's is misaligned when created, as UBSan reports.) */
+CSetOfLines::Ptr ellipseLines(const Landmark& l)
+{
+    const EllipseAxes a = ellipse95(l.cov);
+    const double c = std::cos(a.angle), s = std::sin(a.angle);
+    const auto at = [&](size_t i)
+    {
+        const double t = 2 * M_PI * static_cast<double>(i) / scene_objects::kEllipseSegments;
+        const double u = a.major * std::cos(t), v = a.minor * std::sin(t);
+        return mrpt::math::TPoint3D(l.mean.x() + c * u - s * v, l.mean.y() + s * u + c * v, 0);
+    };
+    auto lines = CSetOfLines::Create();
+    for (size_t i = 0; i < scene_objects::kEllipseSegments; i++)
+        lines->appendLine(at(i), at(i + 1));
+    paint(*lines, colours::kEstimatedLandmark, scene_objects::kLandmarkEllipse);
+    return lines;
+}
 }  // namespace
 
 COpenGLScene::Ptr mapScene(const MapFigure& f)
@@ -146,15 +163,11 @@ COpenGLScene::Ptr mapScene(const MapFigure& f)
         for (const auto& l : f.estimatedLandmarks)
         {
             if (!finite(l.mean.x(), l.mean.y())) continue;
-            auto e = CEllipsoid2D::Create();
-            e->setCovMatrixAndMean(l.cov, l.mean);
-            e->setQuantiles(static_cast<float>(std::sqrt(kChi2_95_2dof)));  // 95 %, as Fig. 2
-            paint(*e, colours::kEstimatedLandmark, "landmark");
-            set->insert(e);
+            set->insert(ellipseLines(l));
             means->insertPoint(l.mean.x(), l.mean.y(), 0);
         }
         means->setPointSize(4);
-        paint(*means, colours::kEstimatedLandmark, "landmark_means");
+        paint(*means, colours::kEstimatedLandmark, names::kLandmarkMeans);
         set->insert(means);
         scene->insert(set);
     }

@@ -27,8 +27,12 @@ inline constexpr const char* kGround = "ground";                 //!< CGridPlane
 inline constexpr const char* kTruePath = "true_path";            //!< CSetOfLines
 inline constexpr const char* kEstimatedPath = "estimated_path";  //!< CSetOfLines
 inline constexpr const char* kTrueLandmarks = "true_landmarks";  //!< CPointCloud
-/** CSetOfObjects: one CEllipsoid2D (95 %) per landmark, and a CPointCloud of their means. */
+/** CSetOfObjects: per landmark its 95 % ellipse (a CSetOfLines named kLandmarkEllipse, of
+ * kEllipseSegments lines), then a CPointCloud of their means named kLandmarkMeans. */
 inline constexpr const char* kEstimatedLandmarks = "estimated_landmarks";
+inline constexpr const char* kLandmarkEllipse = "landmark_ellipse";
+inline constexpr const char* kLandmarkMeans = "landmark_means";
+inline constexpr size_t kEllipseSegments = 36;
 inline constexpr const char* kParticles = "particles";     //!< CPointCloud, one per particle
 inline constexpr const char* kRobot = "robot";             //!< CSetOfObjects (a Pioneer)
 inline constexpr const char* kSensorRays = "sensor_rays";  //!< CSetOfLines
