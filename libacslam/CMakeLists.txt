@@ -24,6 +24,12 @@ add_library(acslam
   src/SlamApp.cpp
 )
 add_library(acslam::acslam ALIAS acslam)
+# UBSan's alignment check misfires on mrpt::opengl objects: a non-virtual base (e.g.
+# CRenderizableShaderTriangles) sits at an offset that is not a multiple of the 32 bytes its
+# virtual base CRenderizable needs, which is legal, but GCC checks the base's full alignment.
+if(ACSLAM_SANITIZE OR ACSLAM_FUZZ)
+  set_source_files_properties(src/RunMap.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
 target_compile_features(acslam PUBLIC cxx_std_17)
 target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
 target_include_directories(acslam PUBLIC

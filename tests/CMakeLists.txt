@@ -22,6 +22,10 @@ add_executable(acslam_tests
   test_resume.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
+# As for libacslam's RunMap.cpp: UBSan misreads the layout of mrpt::opengl's classes.
+if(ACSLAM_SANITIZE)
+  set_source_files_properties(test_run_map.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
 # test_figures.cpp reads the PNGs back with cv::imread.
 target_link_libraries(acslam_tests PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

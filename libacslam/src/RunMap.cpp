@@ -91,8 +91,8 @@ CSetOfLines::Ptr pathLines(const std::vector<TPose2D>& path, const Rgb& c, const
     paint(*lines, c, name);
     return lines;
 }
-/** A landmark's 95 % ellipse, as Fig. 2 draws it, as a closed polygon of kEllipseSegments.
- * (Not CEllipsoid2D: MRPT 2.5.8's is misaligned when created, as UBSan reports.) */
+/** A landmark's 95 % ellipse (ellipse95(), as Fig. 2 draws it), a closed polygon of
+ * kEllipseSegments lines. */
 CSetOfLines::Ptr ellipseLines(const Landmark& l)
 {
     const EllipseAxes a = ellipse95(l.cov);
