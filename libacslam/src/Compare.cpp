@@ -358,11 +358,14 @@ std::set<JobKey> keepCompleteJobs(const std::string& outDir, const CompareOption
     std::map<JobKey, std::set<std::string>> methodsDone;
     for (size_t i = 1; i < runs.size(); i++)
         if (runs[i].size() == kRunColumns.size()) methodsDone[jobOf(runs[i])].insert(runs[i][1]);
-    for (const auto& [job, methods] : methodsDone)
-        if (wanted.count(job) && methods.size() == o.methods.size() &&
+    for (const auto& entry : methodsDone)  // (clang: lambdas cannot capture bindings in C++17)
+    {
+        const std::set<std::string>& methods = entry.second;
+        if (wanted.count(entry.first) && methods.size() == o.methods.size() &&
             std::all_of(o.methods.begin(), o.methods.end(),
                         [&](const MethodSpec& m) { return methods.count(m.label) > 0; }))
-            complete.insert(job);
+            complete.insert(entry.first);
+    }
     // Rewritten with only those jobs' rows, in their order (a rename replaces each at once).
     const auto rewrite = [&](const std::string& path, std::vector<std::vector<std::string>>& rows)
     {
