@@ -38,11 +38,24 @@ if(ACSLAM_FUZZ)
 endif()
 
 find_package(mrpt-slam 2.5 REQUIRED)   # pulls bayes, obs, maps, poses, random, config
+find_package(mrpt-opengl 2.5 REQUIRED)  # RunMap.h: the .3Dscene of a run
 find_package(mrpt-tclap 2.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp only
 
 add_subdirectory(libacslam)
+
+# find_package(acslam) for others: acslamConfig.cmake (finds the dependencies, then the
+# exported targets of libacslam/CMakeLists.txt) and its version file (0.x: same minor).
+include(CMakePackageConfigHelpers)
+set(ACSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)
+configure_package_config_file(cmake/acslamConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/acslamConfig.cmake INSTALL_DESTINATION ${ACSLAM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/acslamConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acslamConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/acslamConfigVersion.cmake
+        DESTINATION ${ACSLAM_CMAKE_DIR})
 if(ACSLAM_BUILD_APPS)
   add_subdirectory(apps/acslam-cli)
 endif()

@@ -18,15 +18,24 @@ add_library(acslam
   src/Compare.cpp
   src/Soak.cpp
   src/Figures.cpp
+  src/RunMap.cpp
+  src/ProgressLine.cpp
+  src/Interrupt.cpp
   src/SlamApp.cpp
 )
 add_library(acslam::acslam ALIAS acslam)
+# UBSan's alignment check misfires on mrpt::opengl objects: a non-virtual base (e.g.
+# CRenderizableShaderTriangles) sits at an offset that is not a multiple of the 32 bytes its
+# virtual base CRenderizable needs, which is legal, but GCC checks the base's full alignment.
+if(ACSLAM_SANITIZE OR ACSLAM_FUZZ)
+  set_source_files_properties(src/RunMap.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
 target_compile_features(acslam PUBLIC cxx_std_17)
 target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
 target_include_directories(acslam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(acslam PUBLIC mrpt::slam mrpt::tclap Eigen3::Eigen)
+target_link_libraries(acslam PUBLIC mrpt::slam mrpt::opengl mrpt::tclap Eigen3::Eigen)
 # OpenCV draws the figures (Figures.cpp) and stays out of the public headers.
 target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -16,8 +16,16 @@ add_executable(acslam_tests
   test_slam.cpp
   test_importers.cpp
   test_calibration.cpp
+  test_cli.cpp
+  test_run_map.cpp
+  test_progress.cpp
+  test_resume.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
+# As for libacslam's RunMap.cpp: UBSan misreads the layout of mrpt::opengl's classes.
+if(ACSLAM_SANITIZE)
+  set_source_files_properties(test_run_map.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
 # test_figures.cpp reads the PNGs back with cv::imread.
 target_link_libraries(acslam_tests PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -32,4 +40,15 @@ if(TARGET acslam-cli)
   add_test(NAME mrpt_apps_accept_simulated_rawlog
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mrpt_apps_accept_rawlog.sh
                    $<TARGET_FILE:acslam-cli> ${PROJECT_SOURCE_DIR})
+  # SIGINT / SIGTERM keep a run's outputs; an interrupted compare resumes to the same tables.
+  add_test(NAME interrupt_and_resume
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_resume.sh $<TARGET_FILE:acslam-cli>)
+  # compare as shards under GNU parallel (Debian package parallel), merged = the whole run.
+  add_test(NAME compare_shards_under_gnu_parallel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_shards.sh $<TARGET_FILE:acslam-cli>)
 endif()
+# The installed package, found and linked by a project outside the tree (tests/consumer).
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${CMAKE_COMMAND}
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
+                 $<IF:$<BOOL:${ACSLAM_SANITIZE}>,ON,OFF>)

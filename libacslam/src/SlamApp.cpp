@@ -5,6 +5,9 @@
 #include <acslam/Calibration.h>
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
+#include <acslam/Interrupt.h>
+#include <acslam/ProgressLine.h>
+#include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
 #include <acslam/SlamApp.h>
 #include <acslam/SlamRun.h>
@@ -17,6 +20,7 @@
 #include <unistd.h>
 #include <array>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -85,22 +89,54 @@ IniFile loadIni(const std::string& path)
     return f;
 }
 
-/** Parses `acslam-cli COMMAND args...` with TCLAP (argv[0] then the command's arguments);
- * returns false when --help was given (usage printed to `out`). */
-bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first)
+/** The name a command's help and errors show: `acslam-cli COMMAND` (and a subcommand). */
+std::string commandName(const char* const* argv, int first)
+{
+    std::string name = "acslam-cli";
+    for (int i = 1; i < first; i++) name += std::string(" ") + argv[i];
+    return name;
+}
+
+/** Parses `acslam-cli COMMAND args...` with TCLAP (the command's name, then its arguments,
+ * from argv[first]); returns false when --help was given, with the usage text in `help`. */
+bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first,
+                  std::string& help)
 {
     ThrowingOutput output;
     delete cmd.getOutput();  // TCLAP's own default output: setOutput() would leak it
     cmd.setOutput(&output);
-    std::vector<const char*> args{argv[0]};
+    const std::string name = commandName(argv, first);
+    cmd.getProgramName() = name;  // TCLAP names the program only once it parses
+    std::vector<const char*> args{name.c_str()};
     for (int i = first; i < argc; i++) args.push_back(argv[i]);
     if (wantsHelp(argc, argv))
     {
+        // TCLAP prints its usage to std::cout: capture it, so that it goes to cliMain's `out`.
+        std::ostringstream text;
+        struct Restore
+        {
+            std::streambuf* previous;
+            ~Restore() { std::cout.rdbuf(previous); }
+        } restore{std::cout.rdbuf(text.rdbuf())};
         TCLAP::StdOutput().usage(cmd);
+        help = text.str();
         return false;
     }
     cmd.parse(static_cast<int>(args.size()), args.data());
     return true;
+}
+
+/** The job that prints a command's --help. */
+std::function<void(std::ostream&)> printHelp(const std::string& help)
+{
+    return [help](std::ostream& o) { o << help; };
+}
+
+std::string signalName(int signal)
+{
+    if (signal == SIGINT) return "SIGINT";
+    if (signal == SIGTERM) return "SIGTERM";
+    return signal > 0 ? "signal " + std::to_string(signal) : "interrupt";
 }
 
 std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
@@ -157,12 +193,20 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
 std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
-    TCLAP::ValueArg<std::string> ini("", "ini", "INI file (MRPT dialect)", false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> ini(
+        "", "ini",
+        "INI file (MRPT dialect); without it every option keeps its default (ACSLAM, models "
+        "from the rawlog) and --rawlog is required",
+        false, "", "FILE", cmd);
     TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
                                         "", "FILE", cmd);
     TCLAP::ValueArg<std::string> gt("", "ground-truth",
                                     "robot-path ground truth (overrides [SLAM_App] ground_truth)",
                                     false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gtLandmarks(
+        "", "ground-truth-landmarks",
+        "true landmarks, x y z type 0 0 ID (overrides [SLAM_App] ground_truth_landmarks)", false,
+        "", "FILE", cmd);
     TCLAP::ValueArg<std::string> algorithm(
         "", "algorithm",
         "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
@@ -175,7 +219,8 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         "", "set", "'Section.key value': sets one INI key over the file (repeatable)", false,
         "SETTING", cmd);
     TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
 
     if (dump.getValue())
         return [](std::ostream& o)
@@ -184,11 +229,20 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
             SlamConfig{}.saveToIni(ini);
             o << "# acslam-cli run: every option with its default.\n" << ini.getContent();
         };
-    if (!ini.isSet()) throw std::invalid_argument("run: --ini FILE is required");
+    if (!ini.isSet() && !rawlog.isSet())
+        throw std::invalid_argument("run: give --rawlog FILE, --ini FILE or both (try --help)");
     if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
-    IniFile f = loadIni(ini.getValue());
+    // Without an INI, the defaults: as MRPT's apps, the rawlog brings the sensor and motion
+    // models.
+    IniFile f;
+    if (ini.isSet())
+        f = loadIni(ini.getValue());
+    else
+        f.dir = mrpt::system::getcwd();
     if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
     if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
+    if (gtLandmarks.isSet())
+        f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
     if (algorithm.isSet() &&
         (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
         f.content.write("SLAM_App", "method", algorithm.getValue());
@@ -210,9 +264,28 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
     return [cfg, outDir = out.getValue()](std::ostream& o)
     {
-        const SlamResult r = runSlam(cfg);
+        // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
+        installInterruptHandlers();
+        const RunInputs in = loadRunInputs(cfg);
+        // A progress line on a terminal once the run takes over a second, nothing otherwise.
+        ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
+        const SlamResult r = runSlam(cfg, in,
+                                     [&](size_t done, size_t total)
+                                     {
+                                         progress.update(done, total);
+                                         return !interruptRequested();
+                                     });
+        progress.finish();
         writeRunOutputs(r, outDir);
+        writeRunMap(r, in, outDir);
         o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
+        if (!r.complete)
+            throw Interrupted(signalName(interruptSignal()) + " after step " +
+                                  std::to_string(r.steps.size()) + " of " +
+                                  std::to_string(in.rawlog.steps.size()) +
+                                  ": the outputs so far are in " + outDir +
+                                  " (metrics.json: \"complete\": false)",
+                              interruptSignal());
     };
 }
 
@@ -240,7 +313,8 @@ std::function<void(std::ostream&)> parseSoak(int argc, const char* const* argv)
                                   false, 100000, "N", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "seed of the simulation and the filter", false,
                                       "", "N", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     const IniFile f = loadIni(ini.getValue());
     const auto s = parseSeed(seed);
     return [text = f.content.getContent(), dir = f.dir, s, n = steps.getValue(),
@@ -282,7 +356,8 @@ std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* ar
                                      true, "", "PREFIX", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "noise seed (overrides [Simulator] random_seed)",
                                       false, "", "N", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     const IniFile f = loadIni(ini.getValue());
     const auto s = parseSeed(seed);
     return [text = f.content.getContent(), dir = f.dir, s, prefix = out.getValue()](std::ostream& o)
@@ -341,7 +416,8 @@ std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv
     TCLAP::ValueArg<double> carB("", "laser-left",
                                  "victoria-park: laser left of the car's centre line, b [m]", false,
                                  0, "M", cmd);
-    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
     const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
     {
         if (a.isSet() && !(a.getValue() > 0))
@@ -451,7 +527,8 @@ std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* a
     TCLAP::ValueArg<std::string> residuals(
         "", "residuals", "mrclam: also write every measurement's residual against Vicon (CSV)",
         false, "", "FILE", cmd);
-    if (!parseCommand(cmd, argc, argv, 3)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
     if (kind == "victoria-park")
     {
         if (robots.isSet()) throw std::invalid_argument("--robots: only for calibrate mrclam");
@@ -482,14 +559,21 @@ std::function<void(std::ostream&)> parseCompare(int argc, const char* const* arg
     TCLAP::ValueArg<std::string> shard(
         "", "shard", "run only shard K of N (jobs i with i mod N = K-1)", false, "1/1", "K/N", cmd);
     TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    TCLAP::SwitchArg restart(
+        "", "restart",
+        "start afresh: without it, the (dataset, seed) jobs already complete in DIR from the "
+        "same comparison are kept (an interrupted compare resumes)",
+        cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     IniFile f = loadIni(ini.getValue());
     if (seeds.isSet()) f.content.write("Compare", "seeds", seeds.getValue());
     const CompareOptions opts = CompareOptions::fromIni(f.content, f.dir);
     const Shard sh = Shard::parse(shard.getValue());
-    return [opts, sh, dir = out.getValue()](std::ostream& o)
+    return [opts, sh, dir = out.getValue(), resume = !restart.getValue()](std::ostream& o)
     {
-        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0)
+        installInterruptHandlers();  // SIGINT / SIGTERM: the job under way is dropped
+        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0, resume)
           << "tables and figures in " << dir << "\n";
     };
 }
@@ -504,7 +588,8 @@ std::function<void(std::ostream&)> parseMerge(int argc, const char* const* argv)
                                            false, "", "METHOD", cmd);
     TCLAP::UnlabeledMultiArg<std::string> dirs("dirs", "compare output folders (shards)", true,
                                                "DIR", cmd);
-    if (!parseCommand(cmd, argc, argv, 2)) return {};
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
     std::string ref = reference.getValue();
     if (ref.empty())
     {
@@ -523,12 +608,16 @@ std::string SlamApp::usage()
     return "acslam-cli: particle-filter landmark SLAM (FastSLAM 1.0/2.0, CESLAM, ACSLAM) on MRPT\n"
            "\n"
            "Usage:\n"
-           "  acslam-cli run --ini FILE [--rawlog FILE] [--ground-truth FILE]\n"
+           "  acslam-cli run [--ini FILE] [--rawlog FILE] [--ground-truth FILE]\n"
+           "                 [--ground-truth-landmarks FILE]\n"
            "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
-           "                 [--seed N]\n"
+           "                 [--seed N] [--set 'Section.key value']...\n"
            "                 --out DIR\n"
-           "      Replays a rawlog; writes trajectory.tum, landmarks.txt, steps.csv,\n"
-           "      metrics.json and config.ini into DIR and prints the accuracy.\n"
+           "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
+           "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
+           "      metrics.json, config.ini, map.png and map.3Dscene (SceneViewer3D) into DIR\n"
+           "      and prints the accuracy. On a terminal, a run over a second long shows a\n"
+           "      progress line with its ETA on stderr.\n"
            "  acslam-cli run --dump-defaults\n"
            "      Prints a commented INI with every option and its default.\n"
            "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"
@@ -539,14 +628,19 @@ std::string SlamApp::usage()
            "  acslam-cli calibrate victoria-park --dir DIR\n"
            "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5] [--residuals FILE]\n"
            "      Reproduces the import defaults that came from fits of the raw data (Markdown).\n"
-           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] --out DIR\n"
+           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] [--restart] --out DIR\n"
            "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
+           "      Jobs already complete in DIR (same comparison) are kept: rerun to resume.\n"
            "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
            "      The tables and figures of several compare shards together.\n"
            "  acslam-cli soak --ini FILE [--steps N] [--report-every N] [--seed N]\n"
            "      A long simulated run that keeps nothing; prints memory and map size (CSV).\n"
            "  acslam-cli COMMAND --help\n"
-           "      Options of one command.\n";
+           "      Options of one command.\n"
+           "\n"
+           "SIGINT or SIGTERM (once) stops run after its current step, writing the outputs so\n"
+           "far, and compare after its current run, keeping the jobs complete; either then exits\n"
+           "with 128 + the signal (130, 143). A second signal ends the process at once.\n";
 }
 
 void SlamApp::initialize(int argc, const char* const* argv)
@@ -586,6 +680,11 @@ int cliMain(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         app.initialize(argc, argv);
         app.run(out);
         return 0;
+    }
+    catch (const Interrupted& e)
+    {
+        err << "acslam-cli: interrupted: " << e.what() << "\n";
+        return e.exitCode();
     }
     catch (const std::exception& e)
     {
