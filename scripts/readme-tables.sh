@@ -3,7 +3,7 @@
 # that made it and the commit. Needs the imported datasets (bash scripts/import-datasets.sh).
 # Usage: bash scripts/readme-tables.sh [SECTION...]   (default: all sections, about 25 min here)
 # Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
-#           datasets ids phases mrclam-gaps soak bench maps
+#           datasets ids phases mrclam-gaps soak bench maps cpu
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CLI=build/apps/acslam-cli/acslam-cli
@@ -93,6 +93,12 @@ if run maps; then
     -s "FastSLAM.use_landmark_ids true" -s "FastSLAM.carry_pose_covariance true" $IDS
   compare maps-clutter ini/maps-clutter-compare.ini
   table maps-soak "$CLI" soak --ini ini/soak.ini --steps 200000 --report-every 20000
+fi
+if run cpu; then
+  # Accuracy against CPU (issue 13): FastSLAM 2.0 at 5..100 particles, the presets, KLD.
+  compare cpu-paper-compare ini/cpu-paper-compare.ini
+  compare cpu-victoria-park-compare ini/cpu-victoria-park-compare.ini
+  compare cpu-mrclam-compare ini/cpu-mrclam-compare.ini
 fi
 if run bench; then
   table bench build/bench/acslam_bench --part all --repeat 1
