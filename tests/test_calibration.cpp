@@ -20,6 +20,7 @@
 #include "test_common.h"
 
 using namespace acslam;
+using acslam::test::cli;
 using acslam::test::contains;
 
 namespace
@@ -45,18 +46,6 @@ TPose2D arc(double v, double w, double dt)
 {
     if (w == 0) return {v * dt, 0, 0};
     return {v / w * std::sin(w * dt), v / w * (1 - std::cos(w * dt)), w * dt};
-}
-
-/** Runs acslam-cli in-process: exit code, stdout in `out`, stderr in `err`. */
-int cli(const std::vector<std::string>& args, std::string& out, std::string& err)
-{
-    std::vector<const char*> argv{"acslam-cli"};
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream o, e;
-    const int rc = cliMain(static_cast<int>(argv.size()), argv.data(), o, e);
-    out = o.str();
-    err = e.str();
-    return rc;
 }
 
 bool oneLine(const std::string& s)

@@ -18,21 +18,6 @@
 using namespace acslam;
 using namespace acslam::test;
 
-namespace
-{
-/** Runs acslam-cli in-process: its exit code, stdout in `out`, stderr in `err`. */
-int cli(const std::vector<std::string>& args, std::string& out, std::string& err)
-{
-    std::vector<const char*> argv{"acslam-cli"};
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream o, e;
-    const int rc = cliMain(static_cast<int>(argv.size()), argv.data(), o, e);
-    out = o.str();
-    err = e.str();
-    return rc;
-}
-}  // namespace
-
 TEST_CASE("acslam-cli COMMAND --help names acslam-cli COMMAND", "[cli]")
 {
     for (const std::vector<std::string>& command :

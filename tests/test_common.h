@@ -11,12 +11,14 @@
 #include <catch2/catch.hpp>  // Catch2 v2 (Debian 12)
 #endif
 
+#include <acslam/SlamApp.h>
 #include <mrpt/system/filesystem.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace acslam::test
 {
@@ -24,6 +26,25 @@ namespace acslam::test
 inline const std::string kDemoRawlog = std::string(ACSLAM_MRPT_DATASETS) + "/kf-slam_demo.rawlog";
 inline const std::string kDemoGroundTruth =
     std::string(ACSLAM_MRPT_DATASETS) + "/kf-slam_demo_ground_truth_robot_path.txt";
+
+/** Runs acslam-cli in-process: its exit code, stdout in `out`, stderr in `err`. */
+inline int cli(const std::vector<std::string>& args, std::string& out, std::string& err)
+{
+    std::vector<const char*> argv{"acslam-cli"};
+    for (const auto& a : args) argv.push_back(a.c_str());
+    std::ostringstream o, e;
+    const int rc = cliMain(static_cast<int>(argv.size()), argv.data(), o, e);
+    out = o.str();
+    err = e.str();
+    return rc;
+}
+
+/** The same, stdout dropped. */
+inline int cli(const std::vector<std::string>& args, std::string& err)
+{
+    std::string out;
+    return cli(args, out, err);
+}
 
 /** Fails loudly (Catch2 v2 has no SKIP) when the demo dataset is not installed. */
 inline void requireDemoDataset()

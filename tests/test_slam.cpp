@@ -40,17 +40,6 @@ double rmse(const std::vector<TPose2D>& est, const std::vector<TPose2D>& gt)
     return std::sqrt(s / gt.size());
 }
 
-/** Runs acslam-cli in-process; returns its exit code, stderr in `err`. */
-int cli(const std::vector<std::string>& args, std::string& err)
-{
-    std::vector<const char*> argv{"acslam-cli"};
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream out, e;
-    const int rc = cliMain(static_cast<int>(argv.size()), argv.data(), out, e);
-    err = e.str();
-    return rc;
-}
-
 }  // namespace
 
 TEST_CASE("kf-slam_demo: ACSLAM and CESLAM without IDs stay near MRPT's EKF-SLAM", "[slam]")

@@ -103,32 +103,27 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
 void FastSlamPdf::TOptions::applyPreset(Preset p)
 {
     preset = p;
-    switch (p)
+    if (p == Preset::Paper)
     {
-        case Preset::None:
-            break;
-        case Preset::Paper:
-            resampling_schedule = ResamplingSchedule::EveryStep;
-            resampling_selection = ResamplingSelection::Tournament;
-            break;
-        case Preset::Adaptive:
-            resampling_schedule = ResamplingSchedule::WhenEssLow;
-            resampling_selection = ResamplingSelection::Proportional;
-            count_rule = CountRule::Ess;
-            min_particles = 10;
-            max_particles = 20;
-            break;
-        case Preset::Kld:
-            resampling_schedule = ResamplingSchedule::WhenEssLow;
-            resampling_selection = ResamplingSelection::Proportional;
-            count_rule = CountRule::Kld;
-            kld_epsilon = 0.2;
-            kld_bin_xy = 0.2;
-            kld_bin_yaw = mrpt::DEG2RAD(5.0);
-            min_particles = 5;
-            max_particles = 50;
-            break;
+        resampling_schedule = ResamplingSchedule::EveryStep;
+        resampling_selection = ResamplingSelection::Tournament;
     }
+    if (p != Preset::Adaptive && p != Preset::Kld) return;
+    resampling_schedule = ResamplingSchedule::WhenEssLow;
+    resampling_selection = ResamplingSelection::Proportional;
+    if (p == Preset::Adaptive)
+    {
+        count_rule = CountRule::Ess;
+        min_particles = 10;
+        max_particles = 20;
+        return;
+    }
+    count_rule = CountRule::Kld;
+    kld_epsilon = 0.2;
+    kld_bin_xy = 0.2;
+    kld_bin_yaw = mrpt::DEG2RAD(5.0);
+    min_particles = 5;
+    max_particles = 50;
 }
 
 void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
