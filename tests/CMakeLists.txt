@@ -52,3 +52,7 @@ add_test(NAME install_and_consume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${CMAKE_COMMAND}
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER}
                  $<IF:$<BOOL:${ACSLAM_SANITIZE}>,ON,OFF>)
+# The documentation: every table in README.md and docs/*.md with the command (and commit) that
+# made it or marked as a reference table, README.md at most 200 lines, relative links resolve.
+add_test(NAME docs_tables
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_tables.sh ${PROJECT_SOURCE_DIR})
