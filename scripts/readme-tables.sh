@@ -1,14 +1,27 @@
 #!/usr/bin/env bash
-# Regenerates the README's result tables into out/readme/*.md, each file headed by the command
-# that made it and the commit. Needs the imported datasets (bash scripts/import-datasets.sh).
-# Usage: bash scripts/readme-tables.sh [SECTION...]   (default: all sections, about 25 min here)
+# Regenerates the result tables of README.md and docs/*.md into out/readme/*.md, each file
+# headed by the line '<!-- made by: COMMAND (commit HASH) -->'. The pages paste a table from
+# there together with that line, which the CTest docs_tables (tests/docs_tables.sh) requires
+# above every table. Sections that run on the real data import it first when it is missing
+# (bash scripts/import-datasets.sh, from ../shared/datasets).
+# Usage: bash scripts/readme-tables.sh [--quick | SECTION...]
+#   no argument: every section (the long ones are datasets, maps, cpu and bench);
+#   --quick: kf-slam and compare-kf-slam, the tables on MRPT's kf-slam_demo (no imports).
 # Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
-#           datasets ids phases mrclam-gaps soak bench maps cpu
+#           datasets ids phases mrclam-gaps soak bench maps cpu calibration
 set -euo pipefail
 cd "$(dirname "$0")/.."
+ALL="kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter datasets ids phases mrclam-gaps soak bench maps cpu calibration"
+NODATA="kf-slam compare-paper compare-kf-slam clutter phases soak calibration"  # no import needed
+[ "${1:-}" = --quick ] && set -- kf-slam compare-kf-slam
+for s in "$@"; do
+  case " $ALL " in *" $s "*) ;; *) echo "readme-tables: unknown section '$s' (sections: $ALL)" >&2; exit 2 ;; esac
+done
 CLI=build/apps/acslam-cli/acslam-cli
 [ -x "$CLI" ] || bash scripts/setup.sh
-[ -f out/datasets/victoria-park.rawlog ] || bash scripts/import-datasets.sh
+needs_data=$([ $# -eq 0 ] && echo 1 || echo 0)
+for s in "$@"; do case " $NODATA " in *" $s "*) ;; *) needs_data=1 ;; esac; done
+if [ "$needs_data" = 1 ] && [ ! -f out/datasets/victoria-park.rawlog ]; then bash scripts/import-datasets.sh; fi
 OUT=out/readme
 mkdir -p "$OUT"
 COMMIT=$(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo "+changes")
@@ -102,4 +115,9 @@ if run cpu; then
 fi
 if run bench; then
   table bench build/bench/acslam_bench --part all --repeat 1
+fi
+if run calibration; then
+  # The fits behind the importers' defaults (docs/datasets.md, Calibration), from the raw files.
+  table calibration-victoria-park "$CLI" calibrate victoria-park --dir ../shared/datasets/victoria-park
+  table calibration-mrclam "$CLI" calibrate mrclam --dir ../shared/datasets/utias-mrclam/dataset6
 fi
