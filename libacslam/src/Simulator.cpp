@@ -628,7 +628,7 @@ SimulatorOptions loadSimulatorOptions(const mrpt::config::CConfigFileBase& ini,
         mrpt::config::CConfigFileMemory saved;
         opts.saveToConfigFile(saved, section);
         mrpt::config::CConfigFileMemory reparsed(saved.getContent());
-        detail::rejectUnknownKeys(ini, reparsed, section, "see the README's [Simulator] keys");
+        detail::rejectUnknownKeys(ini, reparsed, section, "see the [Simulator] keys in docs/datasets.md");
     }
     opts.loadFromConfigFile(ini, section);
     opts.base_dir = iniDir;

@@ -100,7 +100,7 @@ void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const st
 {
     using namespace detail;
     // MRPT's parser reads "key = // comment" as the value "// comment": no comment on empty
-    // values (the keys are documented in the README).
+    // values (the keys are documented in docs/usage.md).
     const auto writePath = [&](const char* key, const std::string& v, const char* comment)
     {
         if (v.empty())
