@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -126,6 +127,85 @@ inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
                          const std::string& key, double radians, const std::string& comment)
 {
     writeKey(c, s, key, mrpt::RAD2DEG(radians), comment);
+}
+
+/** One INI key of an options struct O, declared once: how it is read (and checked right
+ * after reading) and how it is written with its comment. Build it with option() or
+ * degreesOption(); keep the declarations of a struct in one table. */
+template <typename O>
+struct Option
+{
+    std::function<void(O&, const mrpt::config::CConfigFileBase&, const std::string&)> read;
+    std::function<void(const O&, mrpt::config::CConfigFileBase&, const std::string&)> write;
+};
+
+/** No check on a value. */
+struct Always
+{
+    template <typename T>
+    bool operator()(const T&) const
+    {
+        return true;
+    }
+};
+
+/** `get` (a pointer to a member, or a generic lambda returning a reference into the struct) as
+ * one callable on const and non-const structs. */
+template <typename Get>
+auto accessor(Get get)
+{
+    return [get](auto& o) -> auto&
+    {
+        if constexpr (std::is_member_object_pointer_v<Get>)
+            return o.*get;
+        else
+            return get(o);
+    };
+}
+
+/** The key `key` of the value `get(o)` (a generic lambda returning a reference into the
+ * struct, or a pointer to a member) read with the reader of its type (enum, bool, unsigned,
+ * double), checked with `ok(value)` (else the error says `why`), written with `doc`. */
+template <typename O, typename Get, typename Check = Always>
+Option<O> option(const char* key, Get get, const char* doc, Check ok = {}, const char* why = "")
+{
+    const auto ref = accessor(get);
+    Option<O> out;
+    out.read = [=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+    {
+        auto& v = ref(o);
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_enum_v<T>)
+            v = readEnum(c, s, key, v);
+        else if constexpr (std::is_same_v<T, bool>)
+            v = readBool(c, s, key, v);
+        else if constexpr (std::is_same_v<T, unsigned>)
+            v = readUnsigned(c, s, key, v);
+        else
+            v = readDouble(c, s, key, v);
+        requireKey(ok(v), s, key, v, why);
+    };
+    out.write = [=](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
+    { writeKey(c, s, key, ref(o), doc); };
+    return out;
+}
+
+/** An angle kept in radians, in degrees in the INI; `ok` and the error see degrees. */
+template <typename O, typename Get, typename Check = Always>
+Option<O> degreesOption(const char* key, Get get, const char* doc, Check ok = {},
+                        const char* why = "")
+{
+    const auto ref = accessor(get);
+    Option<O> out;
+    out.read = [=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+    {
+        double& v = ref(o);
+        v = readDegrees(c, s, key, v);
+        requireKey(ok(mrpt::RAD2DEG(v)), s, key, mrpt::RAD2DEG(v), why);
+    };
+    out.write = [=](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
+    { writeDegrees(c, s, key, ref(o), doc); };
+    return out;
 }
 
 /** One "Section.key value" setting (as compare's `set` and run's --set take them); false
