@@ -17,72 +17,60 @@ namespace acslam
 {
 using mrpt::obs::CActionRobotMovement2D;
 
+namespace
+{
+using O = MotionModelOptions;
+using detail::degreesOption;
+using detail::option;
+const auto nonNegative = [](double v) { return v >= 0; };
+const char* const kNonNegative = "must be >= 0";
+
+/** Every motion key, in the order they are written. */
+const std::vector<detail::Option<O>>& declarations()
+{
+    static const std::vector<detail::Option<O>> all{
+        option<O>("motion_model", &O::motion_model,
+                  "FromRawlog (each action's own model) | Gaussian | Thrun (recomputed from the "
+                  "raw odometry increment with the parameters below)"),
+        option<O>("motion_gaussian_a1", &O::gaussian_a1, "Gaussian: XY std per metre [m/m]",
+                  nonNegative, kNonNegative),
+        option<O>("motion_gaussian_a2", &O::gaussian_a2, "Gaussian: XY std per radian [m/rad]",
+                  nonNegative, kNonNegative),
+        degreesOption<O>("motion_gaussian_a3_deg", &O::gaussian_a3,
+                         "Gaussian: heading std per metre [deg/m]", nonNegative, kNonNegative),
+        option<O>("motion_gaussian_a4", &O::gaussian_a4,
+                  "Gaussian: heading std per radian [rad/rad]", nonNegative, kNonNegative),
+        option<O>("motion_gaussian_min_std_xy", &O::gaussian_min_std_xy,
+                  "Gaussian: minimum XY std [m]", nonNegative, kNonNegative),
+        degreesOption<O>("motion_gaussian_min_std_phi_deg", &O::gaussian_min_std_phi,
+                         "Gaussian: minimum heading std [deg]", nonNegative, kNonNegative),
+        option<O>("motion_thrun_alpha1_rot_rot", &O::thrun_alpha1_rot_rot,
+                  "Thrun: rotation std per radian turned [rad/rad]", nonNegative, kNonNegative),
+        option<O>("motion_thrun_alpha2_rot_trans", &O::thrun_alpha2_rot_trans,
+                  "Thrun: rotation std per metre travelled [rad/m]", nonNegative, kNonNegative),
+        option<O>("motion_thrun_alpha3_trans_trans", &O::thrun_alpha3_trans_trans,
+                  "Thrun: translation std per metre travelled [m/m]", nonNegative, kNonNegative),
+        option<O>("motion_thrun_alpha4_trans_rot", &O::thrun_alpha4_trans_rot,
+                  "Thrun: translation std per radian turned [m/rad]", nonNegative, kNonNegative),
+        option<O>("motion_thrun_additional_std_xy", &O::thrun_additional_std_xy,
+                  "Thrun: additional XY std per step [m]", nonNegative, kNonNegative),
+        degreesOption<O>("motion_thrun_additional_std_phi_deg", &O::thrun_additional_std_phi,
+                         "Thrun: additional heading std per step [deg]", nonNegative, kNonNegative),
+    };
+    return all;
+}
+}  // namespace
+
 void MotionModelOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                             const std::string& s)
 {
-    using namespace detail;
-    motion_model = readEnum(c, s, "motion_model", motion_model);
-    gaussian_a1 = readDouble(c, s, "motion_gaussian_a1", gaussian_a1);
-    gaussian_a2 = readDouble(c, s, "motion_gaussian_a2", gaussian_a2);
-    gaussian_a3 = readDegrees(c, s, "motion_gaussian_a3_deg", gaussian_a3);
-    gaussian_a4 = readDouble(c, s, "motion_gaussian_a4", gaussian_a4);
-    gaussian_min_std_xy = readDouble(c, s, "motion_gaussian_min_std_xy", gaussian_min_std_xy);
-    gaussian_min_std_phi =
-        readDegrees(c, s, "motion_gaussian_min_std_phi_deg", gaussian_min_std_phi);
-    thrun_alpha1_rot_rot = readDouble(c, s, "motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot);
-    thrun_alpha2_rot_trans =
-        readDouble(c, s, "motion_thrun_alpha2_rot_trans", thrun_alpha2_rot_trans);
-    thrun_alpha3_trans_trans =
-        readDouble(c, s, "motion_thrun_alpha3_trans_trans", thrun_alpha3_trans_trans);
-    thrun_alpha4_trans_rot =
-        readDouble(c, s, "motion_thrun_alpha4_trans_rot", thrun_alpha4_trans_rot);
-    thrun_additional_std_xy =
-        readDouble(c, s, "motion_thrun_additional_std_xy", thrun_additional_std_xy);
-    thrun_additional_std_phi =
-        readDegrees(c, s, "motion_thrun_additional_std_phi_deg", thrun_additional_std_phi);
-    for (const auto& [key, v] : {std::pair{"motion_gaussian_a1", gaussian_a1},
-                                 {"motion_gaussian_a2", gaussian_a2},
-                                 {"motion_gaussian_a3_deg", gaussian_a3},
-                                 {"motion_gaussian_a4", gaussian_a4},
-                                 {"motion_gaussian_min_std_xy", gaussian_min_std_xy},
-                                 {"motion_gaussian_min_std_phi_deg", gaussian_min_std_phi},
-                                 {"motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot},
-                                 {"motion_thrun_alpha2_rot_trans", thrun_alpha2_rot_trans},
-                                 {"motion_thrun_alpha3_trans_trans", thrun_alpha3_trans_trans},
-                                 {"motion_thrun_alpha4_trans_rot", thrun_alpha4_trans_rot},
-                                 {"motion_thrun_additional_std_xy", thrun_additional_std_xy},
-                                 {"motion_thrun_additional_std_phi_deg", thrun_additional_std_phi}})
-        requireKey(v >= 0, s, key, v, "must be >= 0");
+    for (const auto& d : declarations()) d.read(*this, c, s);
 }
 
 void MotionModelOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                           const std::string& s) const
 {
-    using namespace detail;
-    writeKey(c, s, "motion_model", motion_model,
-             "FromRawlog (each action's own model) | Gaussian | Thrun (recomputed from the raw "
-             "odometry increment with the parameters below)");
-    writeKey(c, s, "motion_gaussian_a1", gaussian_a1, "Gaussian: XY std per metre [m/m]");
-    writeKey(c, s, "motion_gaussian_a2", gaussian_a2, "Gaussian: XY std per radian [m/rad]");
-    writeDegrees(c, s, "motion_gaussian_a3_deg", gaussian_a3,
-                 "Gaussian: heading std per metre [deg/m]");
-    writeKey(c, s, "motion_gaussian_a4", gaussian_a4, "Gaussian: heading std per radian [rad/rad]");
-    writeKey(c, s, "motion_gaussian_min_std_xy", gaussian_min_std_xy,
-             "Gaussian: minimum XY std [m]");
-    writeDegrees(c, s, "motion_gaussian_min_std_phi_deg", gaussian_min_std_phi,
-                 "Gaussian: minimum heading std [deg]");
-    writeKey(c, s, "motion_thrun_alpha1_rot_rot", thrun_alpha1_rot_rot,
-             "Thrun: rotation std per radian turned [rad/rad]");
-    writeKey(c, s, "motion_thrun_alpha2_rot_trans", thrun_alpha2_rot_trans,
-             "Thrun: rotation std per metre travelled [rad/m]");
-    writeKey(c, s, "motion_thrun_alpha3_trans_trans", thrun_alpha3_trans_trans,
-             "Thrun: translation std per metre travelled [m/m]");
-    writeKey(c, s, "motion_thrun_alpha4_trans_rot", thrun_alpha4_trans_rot,
-             "Thrun: translation std per radian turned [m/rad]");
-    writeKey(c, s, "motion_thrun_additional_std_xy", thrun_additional_std_xy,
-             "Thrun: additional XY std per step [m]");
-    writeDegrees(c, s, "motion_thrun_additional_std_phi_deg", thrun_additional_std_phi,
-                 "Thrun: additional heading std per step [deg]");
+    for (const auto& d : declarations()) d.write(*this, c, s);
 }
 
 CActionRobotMovement2D::TMotionModelOptions toMrpt(const MotionModelOptions& o)

@@ -66,76 +66,66 @@ void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
 
 }  // namespace
 
+namespace
+{
+/** Every [SLAM_App] key, in the order they are written (paths: relative to the INI's folder). */
+const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
+{
+    using O = SlamRunOptions;
+    using detail::option;
+    const auto positive = [](double v) { return v > 0; };
+    static const std::vector<detail::Option<O>> all{
+        option<O>("rawlog", &O::rawlog, "input rawlog (relative paths: to this INI's folder)"),
+        option<O>("ground_truth", &O::ground_truth,
+                  "robot path: one row per step (x y z yaw pitch roll) or TUM (optional)"),
+        option<O>("ground_truth_format", &O::ground_truth_format,
+                  "Auto (TUM if the name ends in .tum) | RobotPath (a row per step) | TUM (by "
+                  "time)"),
+        option<O>("ground_truth_alignment", &O::ground_truth_alignment,
+                  "None (truth relative to its first step) | SE2 (fit the path onto it: GPS)"),
+        option<O>("ground_truth_max_gap", &O::ground_truth_max_gap,
+                  "TUM: steps between samples further apart are not evaluated [s]", positive,
+                  "must be > 0"),
+        option<O>("landmark_gate", &O::landmark_gate,
+                  "an estimated landmark farther than this from every true one is spurious [m]",
+                  positive, "must be > 0"),
+        option<O>("ground_truth_has_yaw", &O::ground_truth_has_yaw,
+                  "false: position-only truth (GPS), no yaw metrics"),
+        option<O>("ground_truth_landmarks", &O::ground_truth_landmarks,
+                  "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth"),
+        option<O>("reference_landmarks", &O::reference_landmarks,
+                  "landmarks of a reference solution, x y [ID] rows, in the frame of the first "
+                  "step (optional: compared with the map after an SE(2) fit only)"),
+        option<O>("initial_map", &O::initial_map,
+                  "landmarks every particle starts with, x y z type 0 0 ID, in the frame of the "
+                  "first step (optional: localization in a known map)"),
+        option<O>("initial_map_std", &O::initial_map_std,
+                  "position sigma of each initial_map landmark [m]", positive, "must be > 0"),
+        option<O>("random_seed", &O::random_seed, "seed of the filter's random stream"),
+        option<O>("method", &O::method,
+                  "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])"),
+        option<O>("estimate", &O::estimate,
+                  "BestParticle (heaviest particle, as the paper) | WeightedMean"),
+    };
+    return all;
+}
+}  // namespace
+
 void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                         const std::string& s)
 {
-    using namespace detail;
-    rawlog = c.read_string(s, "rawlog", rawlog);
-    ground_truth = c.read_string(s, "ground_truth", ground_truth);
-    ground_truth_format = readEnum(c, s, "ground_truth_format", ground_truth_format);
-    ground_truth_alignment = readEnum(c, s, "ground_truth_alignment", ground_truth_alignment);
-    ground_truth_max_gap = readDouble(c, s, "ground_truth_max_gap", ground_truth_max_gap);
-    landmark_gate = readDouble(c, s, "landmark_gate", landmark_gate);
-    requireKey(landmark_gate > 0, s, "landmark_gate", landmark_gate, "must be > 0");
-    requireKey(ground_truth_max_gap > 0, s, "ground_truth_max_gap", ground_truth_max_gap,
-               "must be > 0");
-    ground_truth_has_yaw = readBool(c, s, "ground_truth_has_yaw", ground_truth_has_yaw);
-    ground_truth_landmarks = c.read_string(s, "ground_truth_landmarks", ground_truth_landmarks);
-    reference_landmarks = c.read_string(s, "reference_landmarks", reference_landmarks);
-    requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
-               "reference_landmarks", reference_landmarks,
-               "give either ground_truth_landmarks or reference_landmarks, not both");
-    initial_map = c.read_string(s, "initial_map", initial_map);
-    initial_map_std = readDouble(c, s, "initial_map_std", initial_map_std);
-    requireKey(initial_map_std > 0, s, "initial_map_std", initial_map_std, "must be > 0");
-    requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2, s,
-               "ground_truth_has_yaw", ground_truth_has_yaw,
-               "position-only truth needs ground_truth_alignment = SE2");
-    random_seed = readUnsigned(c, s, "random_seed", random_seed);
-    method = readEnum(c, s, "method", method);
-    estimate = readEnum(c, s, "estimate", estimate);
+    for (const auto& d : runDeclarations()) d.read(*this, c, s);
+    detail::requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
+                       "reference_landmarks", reference_landmarks,
+                       "give either ground_truth_landmarks or reference_landmarks, not both");
+    detail::requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2,
+                       s, "ground_truth_has_yaw", ground_truth_has_yaw,
+                       "position-only truth needs ground_truth_alignment = SE2");
 }
 
 void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
 {
-    using namespace detail;
-    // MRPT's parser reads "key = // comment" as the value "// comment": no comment on empty
-    // values (the keys are documented in docs/usage.md).
-    const auto writePath = [&](const char* key, const std::string& v, const char* comment)
-    {
-        if (v.empty())
-            c.write(s, key, v);
-        else
-            writeKey(c, s, key, v, comment);
-    };
-    writePath("rawlog", rawlog, "input rawlog (relative paths: to this INI's folder)");
-    writePath("ground_truth", ground_truth,
-              "robot path: one row per step (x y z yaw pitch roll) or TUM (optional)");
-    writeKey(c, s, "ground_truth_format", ground_truth_format,
-             "Auto (TUM if the name ends in .tum) | RobotPath (a row per step) | TUM (by time)");
-    writeKey(c, s, "ground_truth_alignment", ground_truth_alignment,
-             "None (truth relative to its first step) | SE2 (fit the path onto it: GPS)");
-    writeKey(c, s, "ground_truth_max_gap", ground_truth_max_gap,
-             "TUM: steps between samples further apart are not evaluated [s]");
-    writeKey(c, s, "landmark_gate", landmark_gate,
-             "an estimated landmark farther than this from every true one is spurious [m]");
-    writeKey(c, s, "ground_truth_has_yaw", ground_truth_has_yaw,
-             "false: position-only truth (GPS), no yaw metrics");
-    writePath("ground_truth_landmarks", ground_truth_landmarks,
-              "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth");
-    writePath("reference_landmarks", reference_landmarks,
-              "landmarks of a reference solution, x y [ID] rows, in the frame of the first step "
-              "(optional: compared with the map after an SE(2) fit only)");
-    writePath("initial_map", initial_map,
-              "landmarks every particle starts with, x y z type 0 0 ID, in the frame of the "
-              "first step (optional: localization in a known map)");
-    writeKey(c, s, "initial_map_std", initial_map_std,
-             "position sigma of each initial_map landmark [m]");
-    writeKey(c, s, "random_seed", random_seed, "seed of the filter's random stream");
-    writeKey(c, s, "method", method,
-             "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])");
-    writeKey(c, s, "estimate", estimate,
-             "BestParticle (heaviest particle, as the paper) | WeightedMean");
+    for (const auto& d : runDeclarations()) d.write(*this, c, s);
 }
 
 SlamConfig::SlamConfig()

@@ -165,7 +165,7 @@ auto accessor(Get get)
 
 /** The key `key` of the value `get(o)` (a generic lambda returning a reference into the
  * struct, or a pointer to a member) read with the reader of its type (enum, bool, unsigned,
- * double), checked with `ok(value)` (else the error says `why`), written with `doc`. */
+ * string, double), checked with `ok(value)` (else the error says `why`), written with `doc`. */
 template <typename O, typename Get, typename Check = Always>
 Option<O> option(const char* key, Get get, const char* doc, Check ok = {}, const char* why = "")
 {
@@ -181,12 +181,21 @@ Option<O> option(const char* key, Get get, const char* doc, Check ok = {}, const
             v = readBool(c, s, key, v);
         else if constexpr (std::is_same_v<T, unsigned>)
             v = readUnsigned(c, s, key, v);
+        else if constexpr (std::is_same_v<T, std::string>)
+            v = c.read_string(s, key, v);
         else
             v = readDouble(c, s, key, v);
         requireKey(ok(v), s, key, v, why);
     };
     out.write = [=](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
-    { writeKey(c, s, key, ref(o), doc); };
+    {
+        const auto& v = ref(o);
+        // MRPT's parser reads "key = // comment" as the value "// comment": an empty string
+        // goes without its comment.
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>)
+            if (v.empty()) return c.write(s, key, v);
+        writeKey(c, s, key, v, doc);
+    };
     return out;
 }
 
