@@ -97,6 +97,15 @@ TEST_CASE("INI errors name the section and key", "[options][bad-input]")
         contains(errorOf(pf + "[FastSLAM]\nstd_range = -0.5\n"), "std_range = -0.5: must be >= 0"));
     CHECK(contains(errorOf(pf + "[FastSLAM]\nstd_range = abc\n"),
                    "std_range = abc: not a finite number"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\nkld_epsilon = 1.5\n"),
+                   "[FastSLAM] kld_epsilon = 1.5: must be in (0, 1)"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\ncount_rule = Kld\nmax_particles = 15\n"),
+                   "[PF_options] sampleSize = 20: the count rule starts with"));
+    CHECK(contains(errorOf(pf + "[FastSLAM]\nmotion_gaussian_a3_deg = -2\n"),
+                   "motion_gaussian_a3_deg = -2: must be >= 0"));  // in degrees, as written
+    CHECK(
+        SlamConfig::fromIni(mrpt::config::CConfigFileMemory(pf + "resamplingMethod = prResidual\n"))
+            .pf.resamplingMethod == mrpt::bayes::CParticleFilter::prResidual);
     CHECK(
         contains(errorOf(pf + "[FastSLAM]\nfield_of_view_deg = 400\n"), "field_of_view_deg = 400"));
     CHECK(contains(errorOf(pf + "[FastSLAM]\nuse_landmark_ids = maybe\n"), "not a boolean"));

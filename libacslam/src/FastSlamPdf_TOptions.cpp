@@ -171,7 +171,7 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
 {
     using namespace detail;
     applyPreset(readEnum(c, s, "preset", preset));  // first: the other keys override it
-    for (const auto& d : declarations()) d.read(*this, c, s);
+    readAll(declarations(), *this, c, s);
     motion.loadFromConfigFile(c, s);
     // What one key's own range cannot say:
     if (association_threshold_type == ThresholdType::Mahalanobis)
@@ -219,7 +219,7 @@ void FastSlamPdf::TOptions::applyPreset(Preset p)
 void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                              const std::string& s) const
 {
-    for (const auto& d : declarations()) d.write(*this, c, s);
+    detail::writeAll(declarations(), *this, c, s);
     motion.saveToConfigFile(c, s);
 }
 

@@ -64,13 +64,13 @@ const std::vector<detail::Option<O>>& declarations()
 void MotionModelOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                             const std::string& s)
 {
-    for (const auto& d : declarations()) d.read(*this, c, s);
+    detail::readAll(declarations(), *this, c, s);
 }
 
 void MotionModelOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                           const std::string& s) const
 {
-    for (const auto& d : declarations()) d.write(*this, c, s);
+    detail::writeAll(declarations(), *this, c, s);
 }
 
 CActionRobotMovement2D::TMotionModelOptions toMrpt(const MotionModelOptions& o)

@@ -38,30 +38,84 @@ constexpr const char* kEkfSection = "MRPT_EKF";
 constexpr const char* kRbpfSection = "MRPT_RBPF";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void loadPfOptions(CParticleFilter::TParticleFilterOptions& o,
-                   const mrpt::config::CConfigFileBase& c, const std::string& s)
+/** The [PF_options] keys acslam reads (MRPT's TParticleFilterOptions), in the order written. */
+const std::vector<detail::Option<CParticleFilter::TParticleFilterOptions>>& pfDeclarations()
 {
-    using namespace detail;
-    o.PF_algorithm = readEnum(c, s, "PF_algorithm", o.PF_algorithm);
-    o.resamplingMethod = readEnum(c, s, "resamplingMethod", o.resamplingMethod);
-    o.adaptiveSampleSize = readBool(c, s, "adaptiveSampleSize", o.adaptiveSampleSize);
-    o.BETA = readDouble(c, s, "BETA", o.BETA);
-    o.powFactor = readDouble(c, s, "powFactor", o.powFactor);
-    o.sampleSize = readUnsigned(c, s, "sampleSize", o.sampleSize);
-    requireKey(o.PF_algorithm == CParticleFilter::pfStandardProposal ||
-                   o.PF_algorithm == CParticleFilter::pfOptimalProposal,
-               s, "PF_algorithm", o.PF_algorithm,
-               "must be pfStandardProposal or pfOptimalProposal ([FastSLAM] algorithm picks "
-               "the algorithm)");
-    requireKey(o.resamplingMethod != CParticleFilter::prResidual, s, "resamplingMethod",
-               o.resamplingMethod, "prResidual is not supported");
-    requireKey(o.adaptiveSampleSize, s, "adaptiveSampleSize", o.adaptiveSampleSize,
-               "must be true: acslam's PDF resamples itself (MRPT 2.5.8's resampling leaves "
-               "stale weights)");
-    requireKey(o.BETA >= 0 && o.BETA <= 1, s, "BETA", o.BETA, "must be in [0, 1]");
-    requireKey(o.powFactor > 0 && o.powFactor <= 1, s, "powFactor", o.powFactor,
-               "must be in (0, 1]");
-    requireKey(o.sampleSize >= 1, s, "sampleSize", o.sampleSize, "must be >= 1");
+    using O = CParticleFilter::TParticleFilterOptions;
+    using detail::option;
+    static const std::vector<detail::Option<O>> all{
+        option<O>(
+            "PF_algorithm", &O::PF_algorithm,
+            "pfStandardProposal | pfOptimalProposal: both run [FastSLAM] algorithm",
+            [](CParticleFilter::TParticleFilterAlgorithm a) {
+                return a == CParticleFilter::pfStandardProposal ||
+                       a == CParticleFilter::pfOptimalProposal;
+            },
+            "must be pfStandardProposal or pfOptimalProposal ([FastSLAM] algorithm picks the "
+            "algorithm)"),
+        option<O>("resamplingMethod", &O::resamplingMethod,
+                  "prMultinomial | prStratified | prSystematic | prResidual: the draw of "
+                  "[FastSLAM] resampling_selection = Proportional"),
+        option<O>(
+            "adaptiveSampleSize", &O::adaptiveSampleSize, "must be true: the PDF resamples itself",
+            [](bool v) { return v; },
+            "must be true: acslam's PDF resamples itself (MRPT 2.5.8's resampling leaves "
+            "stale weights)"),
+        option<O>(
+            "BETA", &O::BETA,
+            "[FastSLAM] resampling_schedule = WhenEssLow: resample when ESS < BETA * M",
+            [](double v) { return v >= 0 && v <= 1; }, "must be in [0, 1]"),
+        option<O>(
+            "powFactor", &O::powFactor,
+            "each step's measurement likelihood enters the weights raised to this power, "
+            "in (0, 1] (1: as is)",
+            [](double v) { return v > 0 && v <= 1; }, "must be in (0, 1]"),
+        option<O>(
+            "sampleSize", &O::sampleSize,
+            "particles (a count rule's initial count, within min/max_particles)",
+            [](unsigned v) { return v >= 1; }, "must be >= 1"),
+    };
+    return all;
+}
+
+/** The [MRPT_EKF] keys. */
+const std::vector<detail::Option<EkfSlamOptions>>& ekfDeclarations()
+{
+    using O = EkfSlamOptions;
+    using detail::option;
+    const auto nonNegative = [](double v) { return v >= 0; };
+    static const std::vector<detail::Option<O>> all{
+        option<O>("hide_landmark_ids", &O::hide_landmark_ids,
+                  "true: landmarkID = -1, the EKF associates by itself"),
+        option<O>("use_jcbb", &O::use_jcbb,
+                  "data association: JCBB (true) or nearest neighbour (false)"),
+        option<O>("std_range", &O::std_range, "sensor range noise [m] (0: from the rawlog)",
+                  nonNegative, "must be >= 0"),
+        detail::degreesOption<O>("std_bearing_deg", &O::std_bearing,
+                                 "sensor bearing noise [deg] (0: from the rawlog)", nonNegative,
+                                 "must be >= 0"),
+    };
+    return all;
+}
+
+/** The [MRPT_RBPF] keys. */
+const std::vector<detail::Option<RbpfSlamOptions>>& rbpfDeclarations()
+{
+    using O = RbpfSlamOptions;
+    using detail::option;
+    const auto positive = [](double v) { return v > 0; };
+    static const std::vector<detail::Option<O>> all{
+        option<O>(
+            "particles", &O::particles, "MRPT RBPF: particles (fixed)",
+            [](unsigned v) { return v >= 1; }, "must be >= 1"),
+        option<O>("grid_resolution", &O::grid_resolution, "MRPT RBPF: occupancy grid cell [m]",
+                  positive, "must be > 0"),
+        option<O>("insertion_lin_distance", &O::insertion_lin_distance,
+                  "MRPT RBPF: map update after this much motion [m]", positive, "must be > 0"),
+        option<O>("max_insertion_range", &O::max_insertion_range,
+                  "MRPT RBPF: scan ranges beyond are not mapped [m]", positive, "must be > 0"),
+    };
+    return all;
 }
 
 }  // namespace
@@ -114,7 +168,7 @@ const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
 void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                         const std::string& s)
 {
-    for (const auto& d : runDeclarations()) d.read(*this, c, s);
+    detail::readAll(runDeclarations(), *this, c, s);
     detail::requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
                        "reference_landmarks", reference_landmarks,
                        "give either ground_truth_landmarks or reference_landmarks, not both");
@@ -125,7 +179,7 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
 
 void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
 {
-    for (const auto& d : runDeclarations()) d.write(*this, c, s);
+    detail::writeAll(runDeclarations(), *this, c, s);
 }
 
 SlamConfig::SlamConfig()
@@ -150,36 +204,10 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.run.ground_truth_landmarks = detail::resolvePath(cfg.run.ground_truth_landmarks, baseDir);
     cfg.run.reference_landmarks = detail::resolvePath(cfg.run.reference_landmarks, baseDir);
     cfg.run.initial_map = detail::resolvePath(cfg.run.initial_map, baseDir);
-    loadPfOptions(cfg.pf, ini, kPfSection);
+    detail::readAll(pfDeclarations(), cfg.pf, ini, kPfSection);
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
-    {
-        using namespace detail;
-        const std::string s = kEkfSection;
-        auto& e = cfg.ekf;
-        e.hide_landmark_ids = readBool(ini, s, "hide_landmark_ids", e.hide_landmark_ids);
-        e.use_jcbb = readBool(ini, s, "use_jcbb", e.use_jcbb);
-        e.std_range = readDouble(ini, s, "std_range", e.std_range);
-        requireKey(e.std_range >= 0, s, "std_range", e.std_range, "must be >= 0");
-        e.std_bearing = readDegrees(ini, s, "std_bearing_deg", e.std_bearing);
-        requireKey(e.std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(e.std_bearing),
-                   "must be >= 0");
-    }
-    {
-        using namespace detail;
-        const std::string s = kRbpfSection;
-        auto& b = cfg.rbpf;
-        b.particles = readUnsigned(ini, s, "particles", b.particles);
-        requireKey(b.particles >= 1, s, "particles", b.particles, "must be >= 1");
-        b.grid_resolution = readDouble(ini, s, "grid_resolution", b.grid_resolution);
-        requireKey(b.grid_resolution > 0, s, "grid_resolution", b.grid_resolution, "must be > 0");
-        b.insertion_lin_distance =
-            readDouble(ini, s, "insertion_lin_distance", b.insertion_lin_distance);
-        requireKey(b.insertion_lin_distance > 0, s, "insertion_lin_distance",
-                   b.insertion_lin_distance, "must be > 0");
-        b.max_insertion_range = readDouble(ini, s, "max_insertion_range", b.max_insertion_range);
-        requireKey(b.max_insertion_range > 0, s, "max_insertion_range", b.max_insertion_range,
-                   "must be > 0");
-    }
+    detail::readAll(ekfDeclarations(), cfg.ekf, ini, kEkfSection);
+    detail::readAll(rbpfDeclarations(), cfg.rbpf, ini, kRbpfSection);
     if (cfg.slam.effectiveCountRule() != CountRule::Fixed)
         detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
                                cfg.pf.sampleSize <= cfg.slam.max_particles,
@@ -192,48 +220,10 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
 void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
 {
     run.saveToConfigFile(ini, kRunSection);
-    {
-        auto& c = ini;
-        const std::string s = kPfSection;
-        using namespace detail;
-        writeKey(c, s, "PF_algorithm", pf.PF_algorithm,
-                 "pfStandardProposal | pfOptimalProposal: both run [FastSLAM] algorithm");
-        writeKey(c, s, "resamplingMethod", pf.resamplingMethod,
-                 "prMultinomial | prStratified | prSystematic (all but ACSLAM, which uses "
-                 "tournament selection)");
-        writeKey(c, s, "adaptiveSampleSize", pf.adaptiveSampleSize,
-                 "must be true: the PDF resamples itself");
-        writeKey(c, s, "BETA", pf.BETA,
-                 "all but ACSLAM resample when ESS < BETA * M (ACSLAM: every step)");
-        writeKey(c, s, "powFactor", pf.powFactor,
-                 "each step's measurement likelihood enters the weights raised to this power, "
-                 "in (0, 1] (1: as is)");
-        writeKey(c, s, "sampleSize", pf.sampleSize,
-                 "particles (ACSLAM: the initial count, within min/max_particles)");
-    }
+    detail::writeAll(pfDeclarations(), pf, ini, kPfSection);
     slam.saveToConfigFile(ini, kSlamSection);
-    {
-        using namespace detail;
-        const std::string s = kEkfSection;
-        writeKey(ini, s, "hide_landmark_ids", ekf.hide_landmark_ids,
-                 "true: landmarkID = -1, the EKF associates by itself");
-        writeKey(ini, s, "use_jcbb", ekf.use_jcbb,
-                 "data association: JCBB (true) or nearest neighbour (false)");
-        writeKey(ini, s, "std_range", ekf.std_range, "sensor range noise [m] (0: from the rawlog)");
-        writeDegrees(ini, s, "std_bearing_deg", ekf.std_bearing,
-                     "sensor bearing noise [deg] (0: from the rawlog)");
-    }
-    {
-        using namespace detail;
-        const std::string s = kRbpfSection;
-        writeKey(ini, s, "particles", rbpf.particles, "MRPT RBPF: particles (fixed)");
-        writeKey(ini, s, "grid_resolution", rbpf.grid_resolution,
-                 "MRPT RBPF: occupancy grid cell [m]");
-        writeKey(ini, s, "insertion_lin_distance", rbpf.insertion_lin_distance,
-                 "MRPT RBPF: map update after this much motion [m]");
-        writeKey(ini, s, "max_insertion_range", rbpf.max_insertion_range,
-                 "MRPT RBPF: scan ranges beyond are not mapped [m]");
-    }
+    detail::writeAll(ekfDeclarations(), ekf, ini, kEkfSection);
+    detail::writeAll(rbpfDeclarations(), rbpf, ini, kRbpfSection);
 }
 
 std::string SlamConfig::methodName() const

@@ -217,6 +217,20 @@ Option<O> degreesOption(const char* key, Get get, const char* doc, Check ok = {}
     return out;
 }
 
+/** Reads (and checks) or writes the keys `all` declares, of `o`, in section `s`. */
+template <typename O>
+void readAll(const std::vector<detail::Option<O>>& all, O& o,
+             const mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+    for (const auto& d : all) d.read(o, c, s);
+}
+template <typename O>
+void writeAll(const std::vector<detail::Option<O>>& all, const O& o,
+              mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+    for (const auto& d : all) d.write(o, c, s);
+}
+
 /** One "Section.key value" setting (as compare's `set` and run's --set take them); false
  * when `item` is not exactly two words with a dotted first one. */
 inline bool parseSetting(const std::string& item, std::array<std::string, 3>& out)
