@@ -140,213 +140,253 @@ void writeList(mrpt::config::CConfigFileBase& c, const std::string& s, const std
         detail::writeKey(c, s, key, v, comment);
 }
 
-void readPose(const mrpt::config::CConfigFileBase& c, const std::string& s,
-              const std::string& prefix, TPose2D& p)
+using O = SimulatorOptions;
+using Declaration = detail::Option<O>;
+using detail::degreesOption;
+using detail::option;
+
+/** The three keys PREFIX_x, PREFIX_y, PREFIX_yaw_deg of a pose on the robot. */
+std::vector<Declaration> poseKeys(const std::string& prefix, TPose2D O::*pose,
+                                  const std::string& what)
 {
-    p.x = detail::readDouble(c, s, prefix + "_x", p.x);
-    p.y = detail::readDouble(c, s, prefix + "_y", p.y);
-    p.phi = detail::readDegrees(c, s, prefix + "_yaw_deg", p.phi);
+    Declaration d;
+    d.read = [=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+    {
+        TPose2D& p = o.*pose;
+        p.x = detail::readDouble(c, s, prefix + "_x", p.x);
+        p.y = detail::readDouble(c, s, prefix + "_y", p.y);
+        p.phi = detail::readDegrees(c, s, prefix + "_yaw_deg", p.phi);
+    };
+    d.write = [=](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
+    {
+        const TPose2D& p = o.*pose;
+        detail::writeKey(c, s, prefix + "_x", p.x, what + " on the robot: x [m]");
+        detail::writeKey(c, s, prefix + "_y", p.y, what + " on the robot: y [m]");
+        detail::writeDegrees(c, s, prefix + "_yaw_deg", p.phi, what + " on the robot: yaw [deg]");
+    };
+    return {d};
 }
 
-void writePose(mrpt::config::CConfigFileBase& c, const std::string& s, const std::string& prefix,
-               const TPose2D& p, const std::string& what)
+/** A key whose value is a comma-separated list, read by `parse` and written by `print`. */
+template <typename Parse, typename Print>
+Declaration listKey(const char* key, const char* comment, Parse parse, Print print)
 {
-    detail::writeKey(c, s, prefix + "_x", p.x, what + " on the robot: x [m]");
-    detail::writeKey(c, s, prefix + "_y", p.y, what + " on the robot: y [m]");
-    detail::writeDegrees(c, s, prefix + "_yaw_deg", p.phi, what + " on the robot: yaw [deg]");
+    return {[=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+            { parse(o, c, s); },
+            [=](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
+            { writeList(c, s, key, print(o), comment); }};
+}
+
+const auto positive = [](double v) { return v > 0; };
+const auto nonNegative = [](double v) { return v >= 0; };
+const auto atLeastOne = [](unsigned v) { return v >= 1; };
+const auto inHalfOpen = [](double lo, double hi)
+{ return [=](double v) { return v > lo && v <= hi; }; };
+
+/** Every [Simulator] key, in the order they are written. */
+const std::vector<Declaration>& declarations()
+{
+    static const std::vector<Declaration> all = []
+    {
+        std::vector<Declaration> d{
+            option<O>("world_min_x", &O::world_min_x,
+                      "world rectangle [m]; the robot starts at (0,0,0)"),
+            option<O>("world_min_y", &O::world_min_y, "[m]"),
+            option<O>("world_max_x", &O::world_max_x, "[m]"),
+            option<O>("world_max_y", &O::world_max_y, "[m]"),
+            option<O>("boundary_walls", &O::boundary_walls, "walls along the world rectangle"),
+            listKey(
+                "walls", "further walls: x1 y1 x2 y2, ... [m]",
+                [](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+                {
+                    o.walls.clear();
+                    for (const auto& w : readNumberList(c, s, "walls", 4, "x1 y1 x2 y2"))
+                        o.walls.push_back({{w[0], w[1]}, {w[2], w[3]}});
+                },
+                [](const O& o)
+                {
+                    std::vector<std::string> w;
+                    for (const auto& x : o.walls)
+                        w.push_back(num(x.a.x()) + " " + num(x.a.y()) + " " + num(x.b.x()) + " " +
+                                    num(x.b.y()));
+                    return joinItems(w);
+                }),
+            option<O>("pole_radius", &O::pole_radius, "landmarks are poles of this radius [m]",
+                      nonNegative, "must be >= 0"),
+            listKey(
+                "landmarks", "explicit landmarks: x y, ... [m]",
+                [](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+                { o.landmarks = readPoints(c, s, "landmarks"); },
+                [](const O& o) { return pointsToString(o.landmarks); }),
+            listKey(
+                "landmark_boxes", "uniform random landmarks: min_x min_y max_x max_y count, ...",
+                [](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+                {
+                    o.landmark_boxes.clear();
+                    for (const auto& b :
+                         readNumberList(c, s, "landmark_boxes", 5, "min_x min_y max_x max_y count"))
+                    {
+                        detail::requireKey(
+                            b[2] >= b[0] && b[3] >= b[1] && b[4] >= 0 && b[4] == std::floor(b[4]),
+                            s, "landmark_boxes", c.read_string(s, "landmark_boxes", ""),
+                            "each box needs max >= min and a non-negative integer count");
+                        o.landmark_boxes.push_back(
+                            {b[0], b[1], b[2], b[3], static_cast<unsigned>(b[4])});
+                    }
+                },
+                [](const O& o)
+                {
+                    std::vector<std::string> b;
+                    for (const auto& x : o.landmark_boxes)
+                        b.push_back(num(x.min_x) + " " + num(x.min_y) + " " + num(x.max_x) + " " +
+                                    num(x.max_y) + " " + std::to_string(x.count));
+                    return joinItems(b);
+                }),
+            option<O>("landmarks_csv", &O::landmarks_csv, "CSV file of landmarks (header, x, y)"),
+            option<O>("world_seed", &O::world_seed, "seed of landmark_boxes"),
+            listKey(
+                "commands",
+                "motion commands, one step each: forward METRES [xN], turn DEG [xN], ...",
+                [](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+                {
+                    using detail::requireKey;
+                    const std::string cmd = c.read_string(s, "commands", "");
+                    o.commands.clear();
+                    for (const auto& w : listItems(cmd))
+                    {
+                        requireKey((w.size() == 2 || w.size() == 3) &&
+                                       (w[0] == "forward" || w[0] == "turn"),
+                                   s, "commands", cmd,
+                                   "each item must be 'forward METRES [xN]' or 'turn DEG [xN]'");
+                        SimulatorOptions::Command k;
+                        k.turn = w[0] == "turn";
+                        k.amount = toNumber(w[1], s, "commands", cmd);
+                        if (k.turn) k.amount = mrpt::DEG2RAD(k.amount);
+                        if (w.size() == 3)
+                        {
+                            requireKey(w[2].size() > 1 && w[2][0] == 'x', s, "commands", cmd,
+                                       "a repeat count is written xN, e.g. x40");
+                            const double n = toNumber(w[2].substr(1), s, "commands", cmd);
+                            requireKey(n >= 1 && n == std::floor(n), s, "commands", cmd,
+                                       "a repeat count must be a positive integer");
+                            k.repeat = static_cast<unsigned>(n);
+                        }
+                        o.commands.push_back(k);
+                    }
+                },
+                [](const O& o)
+                {
+                    std::vector<std::string> k;
+                    for (const auto& x : o.commands)
+                        k.push_back(std::string(x.turn ? "turn " : "forward ") +
+                                    num(x.turn ? mrpt::RAD2DEG(x.amount) : x.amount) +
+                                    (x.repeat > 1 ? " x" + std::to_string(x.repeat) : ""));
+                    return joinItems(k);
+                }),
+            option<O>("command_dt", &O::command_dt, "time per command step [s]", positive,
+                      "must be > 0"),
+            listKey(
+                "waypoints", "waypoints for the steering controller: x y, ... [m]",
+                [](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+                { o.waypoints = readPoints(c, s, "waypoints"); },
+                [](const O& o) { return pointsToString(o.waypoints); }),
+            option<O>("waypoints_csv", &O::waypoints_csv, "CSV file of waypoints (header, x, y)"),
+            option<O>("speed", &O::speed, "waypoint mode: speed [m/s]", positive, "must be > 0"),
+            option<O>("wheelbase", &O::wheelbase, "waypoint mode: bicycle-model wheelbase [m]",
+                      positive, "must be > 0"),
+            degreesOption<O>(
+                "max_steer_deg", &O::max_steer, "waypoint mode: steering limit [deg]",
+                [](double v) { return v > 0 && v < 90; }, "must be in (0, 90)"),
+            degreesOption<O>("max_steer_rate_deg", &O::max_steer_rate,
+                             "waypoint mode: steering rate limit [deg/s]", positive, "must be > 0"),
+            option<O>("control_dt", &O::control_dt, "waypoint mode: control period [s]", positive,
+                      "must be > 0"),
+            option<O>("controls_per_step", &O::controls_per_step,
+                      "waypoint mode: control periods per step", atLeastOne, "must be >= 1"),
+            option<O>("waypoint_tolerance", &O::waypoint_tolerance,
+                      "waypoint mode: distance at which a waypoint is reached [m]", positive,
+                      "must be > 0"),
+            option<O>("loops", &O::loops, "waypoint mode: passes over the waypoints", atLeastOne,
+                      "must be >= 1"),
+            option<O>("max_steps", &O::max_steps,
+                      "stop after this many steps (0: when the path ends)"),
+            {[](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
+             { o.odometry.loadFromConfigFile(c, s); },
+             [](const O& o, mrpt::config::CConfigFileBase& c, const std::string& s)
+             { o.odometry.saveToConfigFile(c, s); }},
+        };
+        const auto add = [&](std::vector<Declaration> more)
+        { d.insert(d.end(), more.begin(), more.end()); };
+        add(poseKeys("sensor", &O::sensor_pose, "landmark sensor"));
+        add({
+            option<O>("std_range", &O::std_range, "landmark range noise std [m]", nonNegative,
+                      "must be >= 0"),
+            option<O>("std_range_per_m", &O::std_range_per_m,
+                      "growth of the range noise std with range [m/m]: std_range + "
+                      "std_range_per_m * r",
+                      nonNegative, "must be >= 0"),
+            degreesOption<O>("std_bearing_deg", &O::std_bearing, "landmark bearing noise std [deg]",
+                             nonNegative, "must be >= 0"),
+            option<O>("min_range", &O::min_range, "landmark sensor minimum range [m]"),
+            option<O>("max_range", &O::max_range, "landmark sensor maximum range [m]"),
+            degreesOption<O>("field_of_view_deg", &O::field_of_view,
+                             "landmark sensor field of view [deg]", inHalfOpen(0, 360),
+                             "must be in (0, 360]"),
+            option<O>(
+                "detection_probability", &O::detection_probability,
+                "probability of detecting a landmark in view",
+                [](double v) { return v >= 0 && v <= 1; }, "must be in [0, 1]"),
+            option<O>("occlusion_by_walls", &O::occlusion_by_walls,
+                      "walls hide the poles behind them"),
+            option<O>("hide_landmark_ids", &O::hide_landmark_ids,
+                      "write landmarkID = -1 (no known association)"),
+            option<O>(
+                "clutter_rate", &O::clutter_rate,
+                "false detections per scan (Poisson mean), uniform over the field of "
+                "view, landmarkID -1",
+                [](double v) { return v >= 0 && v <= 1000; },
+                "must be in [0, 1000] (false detections per scan)"),
+            option<O>("laser", &O::laser, "add a CObservation2DRangeScan to every frame"),
+            option<O>(
+                "laser_beams", &O::laser_beams, "laser beams", [](unsigned v) { return v >= 2; },
+                "must be >= 2"),
+            degreesOption<O>("laser_field_of_view_deg", &O::laser_field_of_view,
+                             "laser aperture [deg]", inHalfOpen(0, 360), "must be in (0, 360]"),
+            option<O>("laser_max_range", &O::laser_max_range, "laser maximum range [m]", positive,
+                      "must be > 0"),
+            option<O>("laser_std_range", &O::laser_std_range, "laser range noise std [m]",
+                      nonNegative, "must be >= 0"),
+        });
+        add(poseKeys("laser", &O::laser_pose, "laser"));
+        add({
+            option<O>("random_seed", &O::random_seed, "seed of odometry, sensor and laser noise"),
+            option<O>("start_time", &O::start_time, "timestamp of step 0 [s] (> 0)", positive,
+                      "must be > 0"),
+        });
+        return d;
+    }();
+    return all;
 }
 }  // namespace
 
 void SimulatorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                           const std::string& s)
 {
-    using namespace detail;
-    world_min_x = readDouble(c, s, "world_min_x", world_min_x);
-    world_min_y = readDouble(c, s, "world_min_y", world_min_y);
-    world_max_x = readDouble(c, s, "world_max_x", world_max_x);
-    world_max_y = readDouble(c, s, "world_max_y", world_max_y);
+    using detail::requireKey;
+    detail::readAll(declarations(), *this, c, s);
+    // What one key's own range cannot say:
     requireKey(world_max_x > world_min_x && world_max_y > world_min_y, s, "world_max_x",
                world_max_x, "the world must have positive width and height");
-    boundary_walls = readBool(c, s, "boundary_walls", boundary_walls);
-    walls.clear();
-    for (const auto& w : readNumberList(c, s, "walls", 4, "x1 y1 x2 y2"))
-        walls.push_back({{w[0], w[1]}, {w[2], w[3]}});
-    pole_radius = readDouble(c, s, "pole_radius", pole_radius);
-    requireKey(pole_radius >= 0, s, "pole_radius", pole_radius, "must be >= 0");
-    landmarks = readPoints(c, s, "landmarks");
-    landmark_boxes.clear();
-    for (const auto& b : readNumberList(c, s, "landmark_boxes", 5, "min_x min_y max_x max_y count"))
-    {
-        requireKey(b[2] >= b[0] && b[3] >= b[1] && b[4] >= 0 && b[4] == std::floor(b[4]), s,
-                   "landmark_boxes", c.read_string(s, "landmark_boxes", ""),
-                   "each box needs max >= min and a non-negative integer count");
-        landmark_boxes.push_back({b[0], b[1], b[2], b[3], static_cast<unsigned>(b[4])});
-    }
-    landmarks_csv = c.read_string(s, "landmarks_csv", landmarks_csv);
-    world_seed = readUnsigned(c, s, "world_seed", world_seed);
-
-    const std::string cmd = c.read_string(s, "commands", "");
-    commands.clear();
-    for (const auto& w : listItems(cmd))
-    {
-        requireKey((w.size() == 2 || w.size() == 3) && (w[0] == "forward" || w[0] == "turn"), s,
-                   "commands", cmd, "each item must be 'forward METRES [xN]' or 'turn DEG [xN]'");
-        Command k;
-        k.turn = w[0] == "turn";
-        k.amount = toNumber(w[1], s, "commands", cmd);
-        if (k.turn) k.amount = mrpt::DEG2RAD(k.amount);
-        if (w.size() == 3)
-        {
-            requireKey(w[2].size() > 1 && w[2][0] == 'x', s, "commands", cmd,
-                       "a repeat count is written xN, e.g. x40");
-            const double n = toNumber(w[2].substr(1), s, "commands", cmd);
-            requireKey(n >= 1 && n == std::floor(n), s, "commands", cmd,
-                       "a repeat count must be a positive integer");
-            k.repeat = static_cast<unsigned>(n);
-        }
-        commands.push_back(k);
-    }
-    command_dt = readDouble(c, s, "command_dt", command_dt);
-    requireKey(command_dt > 0, s, "command_dt", command_dt, "must be > 0");
-    waypoints = readPoints(c, s, "waypoints");
-    waypoints_csv = c.read_string(s, "waypoints_csv", waypoints_csv);
-    speed = readDouble(c, s, "speed", speed);
-    requireKey(speed > 0, s, "speed", speed, "must be > 0");
-    wheelbase = readDouble(c, s, "wheelbase", wheelbase);
-    requireKey(wheelbase > 0, s, "wheelbase", wheelbase, "must be > 0");
-    max_steer = readDegrees(c, s, "max_steer_deg", max_steer);
-    requireKey(max_steer > 0 && max_steer < M_PI / 2, s, "max_steer_deg", mrpt::RAD2DEG(max_steer),
-               "must be in (0, 90)");
-    max_steer_rate = readDegrees(c, s, "max_steer_rate_deg", max_steer_rate);
-    requireKey(max_steer_rate > 0, s, "max_steer_rate_deg", mrpt::RAD2DEG(max_steer_rate),
-               "must be > 0");
-    control_dt = readDouble(c, s, "control_dt", control_dt);
-    requireKey(control_dt > 0, s, "control_dt", control_dt, "must be > 0");
-    controls_per_step = readUnsigned(c, s, "controls_per_step", controls_per_step);
-    requireKey(controls_per_step >= 1, s, "controls_per_step", controls_per_step, "must be >= 1");
-    waypoint_tolerance = readDouble(c, s, "waypoint_tolerance", waypoint_tolerance);
-    requireKey(waypoint_tolerance > 0, s, "waypoint_tolerance", waypoint_tolerance, "must be > 0");
-    loops = readUnsigned(c, s, "loops", loops);
-    requireKey(loops >= 1, s, "loops", loops, "must be >= 1");
-    max_steps = readUnsigned(c, s, "max_steps", max_steps);
-
-    odometry.loadFromConfigFile(c, s);
     requireKey(odometry.motion_model != MotionModelType::FromRawlog, s, "motion_model",
                odometry.motion_model, "the simulator needs Gaussian or Thrun");
-
-    readPose(c, s, "sensor", sensor_pose);
-    std_range = readDouble(c, s, "std_range", std_range);
-    requireKey(std_range >= 0, s, "std_range", std_range, "must be >= 0");
-    std_range_per_m = readDouble(c, s, "std_range_per_m", std_range_per_m);
-    requireKey(std_range_per_m >= 0, s, "std_range_per_m", std_range_per_m, "must be >= 0");
-    std_bearing = readDegrees(c, s, "std_bearing_deg", std_bearing);
-    requireKey(std_bearing >= 0, s, "std_bearing_deg", mrpt::RAD2DEG(std_bearing), "must be >= 0");
-    min_range = readDouble(c, s, "min_range", min_range);
-    max_range = readDouble(c, s, "max_range", max_range);
     requireKey(min_range >= 0 && max_range > min_range, s, "max_range", max_range,
                "need 0 <= min_range < max_range");
-    field_of_view = readDegrees(c, s, "field_of_view_deg", field_of_view);
-    requireKey(field_of_view > 0 && field_of_view <= 2 * M_PI, s, "field_of_view_deg",
-               mrpt::RAD2DEG(field_of_view), "must be in (0, 360]");
-    detection_probability = readDouble(c, s, "detection_probability", detection_probability);
-    requireKey(detection_probability >= 0 && detection_probability <= 1, s, "detection_probability",
-               detection_probability, "must be in [0, 1]");
-    occlusion_by_walls = readBool(c, s, "occlusion_by_walls", occlusion_by_walls);
-    hide_landmark_ids = readBool(c, s, "hide_landmark_ids", hide_landmark_ids);
-    clutter_rate = readDouble(c, s, "clutter_rate", clutter_rate);
-    requireKey(clutter_rate >= 0 && clutter_rate <= 1000, s, "clutter_rate", clutter_rate,
-               "must be in [0, 1000] (false detections per scan)");
-
-    laser = readBool(c, s, "laser", laser);
-    laser_beams = readUnsigned(c, s, "laser_beams", laser_beams);
-    requireKey(laser_beams >= 2, s, "laser_beams", laser_beams, "must be >= 2");
-    laser_field_of_view = readDegrees(c, s, "laser_field_of_view_deg", laser_field_of_view);
-    requireKey(laser_field_of_view > 0 && laser_field_of_view <= 2 * M_PI, s,
-               "laser_field_of_view_deg", mrpt::RAD2DEG(laser_field_of_view),
-               "must be in (0, 360]");
-    laser_max_range = readDouble(c, s, "laser_max_range", laser_max_range);
-    requireKey(laser_max_range > 0, s, "laser_max_range", laser_max_range, "must be > 0");
-    laser_std_range = readDouble(c, s, "laser_std_range", laser_std_range);
-    requireKey(laser_std_range >= 0, s, "laser_std_range", laser_std_range, "must be >= 0");
-    readPose(c, s, "laser", laser_pose);
-
-    random_seed = readUnsigned(c, s, "random_seed", random_seed);
-    start_time = readDouble(c, s, "start_time", start_time);
-    requireKey(start_time > 0, s, "start_time", start_time, "must be > 0");
 }
 
 void SimulatorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                         const std::string& s) const
 {
-    using detail::writeDegrees;
-    using detail::writeKey;
-    writeKey(c, s, "world_min_x", world_min_x, "world rectangle [m]; the robot starts at (0,0,0)");
-    writeKey(c, s, "world_min_y", world_min_y, "[m]");
-    writeKey(c, s, "world_max_x", world_max_x, "[m]");
-    writeKey(c, s, "world_max_y", world_max_y, "[m]");
-    writeKey(c, s, "boundary_walls", boundary_walls, "walls along the world rectangle");
-    std::vector<std::string> w;
-    for (const auto& x : walls)
-        w.push_back(num(x.a.x()) + " " + num(x.a.y()) + " " + num(x.b.x()) + " " + num(x.b.y()));
-    writeList(c, s, "walls", joinItems(w), "further walls: x1 y1 x2 y2, ... [m]");
-    writeKey(c, s, "pole_radius", pole_radius, "landmarks are poles of this radius [m]");
-    writeList(c, s, "landmarks", pointsToString(landmarks), "explicit landmarks: x y, ... [m]");
-    std::vector<std::string> b;
-    for (const auto& x : landmark_boxes)
-        b.push_back(num(x.min_x) + " " + num(x.min_y) + " " + num(x.max_x) + " " + num(x.max_y) +
-                    " " + std::to_string(x.count));
-    writeList(c, s, "landmark_boxes", joinItems(b),
-              "uniform random landmarks: min_x min_y max_x max_y count, ...");
-    writeList(c, s, "landmarks_csv", landmarks_csv, "CSV file of landmarks (header, x, y)");
-    writeKey(c, s, "world_seed", world_seed, "seed of landmark_boxes");
-    std::vector<std::string> k;
-    for (const auto& x : commands)
-        k.push_back(std::string(x.turn ? "turn " : "forward ") +
-                    num(x.turn ? mrpt::RAD2DEG(x.amount) : x.amount) +
-                    (x.repeat > 1 ? " x" + std::to_string(x.repeat) : ""));
-    writeList(c, s, "commands", joinItems(k),
-              "motion commands, one step each: forward METRES [xN], turn DEG [xN], ...");
-    writeKey(c, s, "command_dt", command_dt, "time per command step [s]");
-    writeList(c, s, "waypoints", pointsToString(waypoints),
-              "waypoints for the steering controller: x y, ... [m]");
-    writeList(c, s, "waypoints_csv", waypoints_csv, "CSV file of waypoints (header, x, y)");
-    writeKey(c, s, "speed", speed, "waypoint mode: speed [m/s]");
-    writeKey(c, s, "wheelbase", wheelbase, "waypoint mode: bicycle-model wheelbase [m]");
-    writeDegrees(c, s, "max_steer_deg", max_steer, "waypoint mode: steering limit [deg]");
-    writeDegrees(c, s, "max_steer_rate_deg", max_steer_rate,
-                 "waypoint mode: steering rate limit [deg/s]");
-    writeKey(c, s, "control_dt", control_dt, "waypoint mode: control period [s]");
-    writeKey(c, s, "controls_per_step", controls_per_step,
-             "waypoint mode: control periods per step");
-    writeKey(c, s, "waypoint_tolerance", waypoint_tolerance,
-             "waypoint mode: distance at which a waypoint is reached [m]");
-    writeKey(c, s, "loops", loops, "waypoint mode: passes over the waypoints");
-    writeKey(c, s, "max_steps", max_steps, "stop after this many steps (0: when the path ends)");
-    odometry.saveToConfigFile(c, s);
-    writePose(c, s, "sensor", sensor_pose, "landmark sensor");
-    writeKey(c, s, "std_range", std_range, "landmark range noise std [m]");
-    writeKey(c, s, "std_range_per_m", std_range_per_m,
-             "growth of the range noise std with range [m/m]: std_range + std_range_per_m * r");
-    writeDegrees(c, s, "std_bearing_deg", std_bearing, "landmark bearing noise std [deg]");
-    writeKey(c, s, "min_range", min_range, "landmark sensor minimum range [m]");
-    writeKey(c, s, "max_range", max_range, "landmark sensor maximum range [m]");
-    writeDegrees(c, s, "field_of_view_deg", field_of_view, "landmark sensor field of view [deg]");
-    writeKey(c, s, "detection_probability", detection_probability,
-             "probability of detecting a landmark in view");
-    writeKey(c, s, "occlusion_by_walls", occlusion_by_walls, "walls hide the poles behind them");
-    writeKey(c, s, "hide_landmark_ids", hide_landmark_ids,
-             "write landmarkID = -1 (no known association)");
-    writeKey(c, s, "clutter_rate", clutter_rate,
-             "false detections per scan (Poisson mean), uniform over the field of view, "
-             "landmarkID -1");
-    writeKey(c, s, "laser", laser, "add a CObservation2DRangeScan to every frame");
-    writeKey(c, s, "laser_beams", laser_beams, "laser beams");
-    writeDegrees(c, s, "laser_field_of_view_deg", laser_field_of_view, "laser aperture [deg]");
-    writeKey(c, s, "laser_max_range", laser_max_range, "laser maximum range [m]");
-    writeKey(c, s, "laser_std_range", laser_std_range, "laser range noise std [m]");
-    writePose(c, s, "laser", laser_pose, "laser");
-    writeKey(c, s, "random_seed", random_seed, "seed of odometry, sensor and laser noise");
-    writeKey(c, s, "start_time", start_time, "timestamp of step 0 [s] (> 0)");
+    detail::writeAll(declarations(), *this, c, s);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -628,7 +668,8 @@ SimulatorOptions loadSimulatorOptions(const mrpt::config::CConfigFileBase& ini,
         mrpt::config::CConfigFileMemory saved;
         opts.saveToConfigFile(saved, section);
         mrpt::config::CConfigFileMemory reparsed(saved.getContent());
-        detail::rejectUnknownKeys(ini, reparsed, section, "see the [Simulator] keys in docs/datasets.md");
+        detail::rejectUnknownKeys(ini, reparsed, section,
+                                  "see the [Simulator] keys in docs/datasets.md");
     }
     opts.loadFromConfigFile(ini, section);
     opts.base_dir = iniDir;
