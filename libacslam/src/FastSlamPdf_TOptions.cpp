@@ -14,8 +14,9 @@ using O = FastSlamPdf::TOptions;
 using detail::degreesOption;
 using detail::option;
 
-const auto nonNegative = [](double v) { return v >= 0; };
-const auto positive = [](double v) { return v > 0; };
+using detail::atLeastOne;
+using detail::nonNegative;
+using detail::positive;
 
 /** Every [FastSLAM] key but the motion model's, in the order they are written. */
 const std::vector<detail::Option<O>>& declarations()
@@ -77,9 +78,8 @@ const std::vector<detail::Option<O>>& declarations()
                       "the next generation's particle count, at each resampling: Auto (ACSLAM: "
                       "Ess, others: Fixed) | Fixed ([PF_options] sampleSize) | Ess (ACSLAM's "
                       "rule) | Kld (KLD-sampling, Fox 2003)"),
-            option<O>(
-                "min_particles", &O::min_particles, "Ess, Kld: fewest particles",
-                [](unsigned v) { return v >= 1; }, "must be >= 1"),
+            option<O>("min_particles", &O::min_particles, "Ess, Kld: fewest particles", atLeastOne,
+                      "must be >= 1"),
             option<O>("max_particles", &O::max_particles, "Ess, Kld: most particles"),
             option<O>(
                 "kld_epsilon", &O::kld_epsilon, "Kld: bound on the KL distance",
@@ -91,10 +91,9 @@ const std::vector<detail::Option<O>>& declarations()
                       "must be > 0"),
             degreesOption<O>("kld_bin_yaw_deg", &O::kld_bin_yaw,
                              "Kld: histogram bin in heading [deg]", positive, "must be > 0"),
-            option<O>(
-                "tournament_size", &O::tournament_size,
-                "Tournament: particles per tournament (k); the heaviest of k wins",
-                [](unsigned v) { return v >= 1; }, "must be >= 1"),
+            option<O>("tournament_size", &O::tournament_size,
+                      "Tournament: particles per tournament (k); the heaviest of k wins",
+                      atLeastOne, "must be >= 1"),
             option<O>(
                 "num_threads", &O::num_threads,
                 "0: one thread, one random stream (earlier versions' results); N >= 1: N "
@@ -123,10 +122,8 @@ const std::vector<detail::Option<O>>& declarations()
                 "times within tentative_window steps, and is removed if not; 0: no "
                 "tentative landmarks; needs use_landmark_ids = false",
                 [](unsigned v) { return v <= 1000; }, "must be at most 1000"),
-            option<O>(
-                "tentative_window", &O::tentative_window,
-                "steps a tentative landmark has to be confirmed", [](unsigned v) { return v >= 1; },
-                "must be >= 1"),
+            option<O>("tentative_window", &O::tentative_window,
+                      "steps a tentative landmark has to be confirmed", atLeastOne, "must be >= 1"),
             option<O>("likelihood_dof", &O::likelihood_dof,
                       "degrees of freedom of the Student-t likelihood of each associated "
                       "measurement (heavy tails: an outlier cannot erase a particle); 0: "

@@ -21,8 +21,8 @@ namespace
 {
 using O = MotionModelOptions;
 using detail::degreesOption;
+using detail::nonNegative;
 using detail::option;
-const auto nonNegative = [](double v) { return v >= 0; };
 const char* const kNonNegative = "must be >= 0";
 
 /** Every motion key, in the order they are written. */

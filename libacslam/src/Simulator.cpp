@@ -177,9 +177,9 @@ Declaration listKey(const char* key, const char* comment, Parse parse, Print pri
             { writeList(c, s, key, print(o), comment); }};
 }
 
-const auto positive = [](double v) { return v > 0; };
-const auto nonNegative = [](double v) { return v >= 0; };
-const auto atLeastOne = [](unsigned v) { return v >= 1; };
+using detail::atLeastOne;
+using detail::nonNegative;
+using detail::positive;
 const auto inHalfOpen = [](double lo, double hi)
 { return [=](double v) { return v > lo && v <= hi; }; };
 

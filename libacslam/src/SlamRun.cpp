@@ -70,10 +70,9 @@ const std::vector<detail::Option<CParticleFilter::TParticleFilterOptions>>& pfDe
             "each step's measurement likelihood enters the weights raised to this power, "
             "in (0, 1] (1: as is)",
             [](double v) { return v > 0 && v <= 1; }, "must be in (0, 1]"),
-        option<O>(
-            "sampleSize", &O::sampleSize,
-            "particles (a count rule's initial count, within min/max_particles)",
-            [](unsigned v) { return v >= 1; }, "must be >= 1"),
+        option<O>("sampleSize", &O::sampleSize,
+                  "particles (a count rule's initial count, within min/max_particles)",
+                  detail::atLeastOne, "must be >= 1"),
     };
     return all;
 }
@@ -82,8 +81,8 @@ const std::vector<detail::Option<CParticleFilter::TParticleFilterOptions>>& pfDe
 const std::vector<detail::Option<EkfSlamOptions>>& ekfDeclarations()
 {
     using O = EkfSlamOptions;
+    using detail::nonNegative;
     using detail::option;
-    const auto nonNegative = [](double v) { return v >= 0; };
     static const std::vector<detail::Option<O>> all{
         option<O>("hide_landmark_ids", &O::hide_landmark_ids,
                   "true: landmarkID = -1, the EKF associates by itself"),
@@ -103,11 +102,10 @@ const std::vector<detail::Option<RbpfSlamOptions>>& rbpfDeclarations()
 {
     using O = RbpfSlamOptions;
     using detail::option;
-    const auto positive = [](double v) { return v > 0; };
+    using detail::positive;
     static const std::vector<detail::Option<O>> all{
-        option<O>(
-            "particles", &O::particles, "MRPT RBPF: particles (fixed)",
-            [](unsigned v) { return v >= 1; }, "must be >= 1"),
+        option<O>("particles", &O::particles, "MRPT RBPF: particles (fixed)", detail::atLeastOne,
+                  "must be >= 1"),
         option<O>("grid_resolution", &O::grid_resolution, "MRPT RBPF: occupancy grid cell [m]",
                   positive, "must be > 0"),
         option<O>("insertion_lin_distance", &O::insertion_lin_distance,
@@ -127,7 +125,7 @@ const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
 {
     using O = SlamRunOptions;
     using detail::option;
-    const auto positive = [](double v) { return v > 0; };
+    using detail::positive;
     static const std::vector<detail::Option<O>> all{
         option<O>("rawlog", &O::rawlog, "input rawlog (relative paths: to this INI's folder)"),
         option<O>("ground_truth", &O::ground_truth,

@@ -163,6 +163,11 @@ auto accessor(Get get)
     };
 }
 
+/** The range checks most keys share (with option()'s `ok`). */
+inline constexpr auto positive = [](double v) { return v > 0; };
+inline constexpr auto nonNegative = [](double v) { return v >= 0; };
+inline constexpr auto atLeastOne = [](unsigned v) { return v >= 1; };
+
 /** The key `key` of the value `get(o)` (a generic lambda returning a reference into the
  * struct, or a pointer to a member) read with the reader of its type (enum, bool, unsigned,
  * string, double), checked with `ok(value)` (else the error says `why`), written with `doc`. */
