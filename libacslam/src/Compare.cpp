@@ -190,6 +190,14 @@ const std::vector<std::string> kRunColumns = {"dataset",
                                               "peak_memory_mib",
                                               "note"};
 
+/** The index of column `name` of kRunColumns. */
+size_t runColumn(const std::string& name)
+{
+    const auto it = std::find(kRunColumns.begin(), kRunColumns.end(), name);
+    if (it == kRunColumns.end()) throw std::logic_error("no run column " + name);
+    return static_cast<size_t>(it - kRunColumns.begin());
+}
+
 std::vector<std::string> runRow(const std::string& dataset, const std::string& method,
                                 uint32_t seed, const SlamResult& r)
 {
@@ -794,15 +802,15 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
                 methods.push_back(row[1]);
             for (size_t i = 3; i + 1 < kRunColumns.size(); i++)
                 stats[row[0]][row[1]][kRunColumns[i]].add(toDouble(row[i]));
-            // Landmark counts mean nothing without true landmarks (none matched or missed).
+            // Landmark counts mean nothing without landmarks to compare with (none matched or
+            // missed), in place or after the map fit.
             auto& st = stats[row[0]][row[1]];
-            if (toDouble(row[12]) + toDouble(row[13]) == 0)
-                for (const char* k :
-                     {"landmarks_matched", "landmarks_missed", "landmarks_spurious"})
-                    st[k].v.pop_back();
-            if (toDouble(row[16]) + toDouble(row[17]) == 0)
-                for (const char* k : {"map_fit_matched", "map_fit_missed", "map_fit_spurious"})
-                    st[k].v.pop_back();
+            for (const std::string prefix : {"landmarks_", "map_fit_"})
+                if (toDouble(row[runColumn(prefix + "matched")]) +
+                        toDouble(row[runColumn(prefix + "missed")]) ==
+                    0)
+                    for (const char* k : {"matched", "missed", "spurious"})
+                        st[prefix + k].v.pop_back();
             if (!row.back().empty()) notes[row[0] + "|" + row[1]] = row.back();
             allRuns.push_back(row);
         }
