@@ -416,15 +416,16 @@ void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPos
 
 void FastSlamPdf::markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const
 {
+    if (options.landmark_existence) updateScore(p, i, scratch);
+    if (options.tentative_hits == 0) return;  // no hit counts to keep
     const uint16_t hits = p.landmarks[i].hits;
     if (hits < std::numeric_limits<uint16_t>::max())
         p.landmarks.modify(i, [](Landmark& lm) { lm.hits++; });
-    if (options.tentative_hits > 0 && hits + 1u == options.tentative_hits)
+    if (hits + 1u == options.tentative_hits)
     {  // confirmed
         const auto it = std::find(p.tentative.begin(), p.tentative.end(), uint32_t(i));
         if (it != p.tentative.end()) p.tentative.erase(it);
     }
-    if (options.landmark_existence) updateScore(p, i, scratch);
 }
 
 void FastSlamPdf::updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const
@@ -720,12 +721,16 @@ size_t FastSlamPdf::occupiedBins() const
 
 size_t FastSlamPdf::nextParticleCount() const
 {
+    return nextParticleCount(effectiveSampleSize(logWeights()));
+}
+
+size_t FastSlamPdf::nextParticleCount(double ess) const
+{
     const size_t M = m_particles.size();
     switch (options.effectiveCountRule())
     {
         case CountRule::Ess:
-            return particleCountFromEss(effectiveSampleSize(logWeights()), M, options.min_particles,
-                                        options.max_particles);
+            return particleCountFromEss(ess, M, options.min_particles, options.max_particles);
         case CountRule::Kld:
             return particleCountFromKld(occupiedBins(), options.kld_epsilon, options.kld_z,
                                         options.min_particles, options.max_particles);
@@ -741,7 +746,7 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     const size_t M = logW.size();
     if (options.resampling_schedule == ResamplingSchedule::WhenEssLow && ess >= pfOpts.BETA * M)
         return;
-    const size_t n = nextParticleCount();
+    const size_t n = nextParticleCount(ess);
     const std::vector<size_t> indices =
         options.resampling_selection == ResamplingSelection::Tournament
             ? tournamentSelection(logW, n, options.tournament_size, m_rng)

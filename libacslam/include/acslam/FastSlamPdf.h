@@ -109,10 +109,11 @@ struct FastSlamParticle
  * 2.5.8's own resampling leaves stale weights and cannot change the particle count).
  *
  * Resampling is deferred to the start of the next step, so that after executeOn() the weights
- * still describe the last observation (the best particle is meaningful): ACSLAM resamples every
- * step by tournament selection to the count its ESS rule chose; the others resample with
- * TParticleFilterOptions::resamplingMethod when ESS < BETA * M. After any resampling every
- * particle has log_w = 0.
+ * still describe the last observation (the best particle is meaningful): by default when
+ * ESS < BETA * M (resampling_schedule), in proportion to the weights with
+ * TParticleFilterOptions::resamplingMethod or by tournament (resampling_selection), to the
+ * count the count rule gives (count_rule: ACSLAM's ESS rule, KLD-sampling, or the count
+ * unchanged). After any resampling every particle has log_w = 0.
  *
  * Cost: data association evaluates only the landmarks of a particle's spatial grid near the
  * measured point, within a radius that provably contains every landmark the gate could
@@ -282,6 +283,8 @@ public:
     /** The (x, y, heading) bins of kld_bin_xy x kld_bin_xy x kld_bin_yaw the particles'
      * poses occupy. */
     size_t occupiedBins() const;
+    /** nextParticleCount() with the ESS of the current weights already at hand. */
+    size_t nextParticleCount(double ess) const;
 
     /** Heaviest particle. */
     const FastSlamParticle& bestParticle() const;
@@ -367,7 +370,6 @@ private:
          * associated nor a new landmark (not applied). */
         bool ambiguous = false;
     };
-    /** Buffers of one worker, reused so that the per-measurement loop does not allocate. */
     /** A gated (measurement, landmark) pair of one scan, for exclusive_association. */
     struct Pair
     {
@@ -375,6 +377,7 @@ private:
         uint32_t measurement, landmark;
     };
     static constexpr uint32_t kNoPairs = UINT32_MAX;
+    /** Buffers of one worker, reused so that the per-measurement loop does not allocate. */
     struct Scratch
     {
         std::vector<uint32_t> candidates;
@@ -392,8 +395,8 @@ private:
         size_t nisCount = 0;
     };
     SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
-    /** Landmark i was associated this step: its hit count (tentative_hits), its score
-     * (landmark_existence). */
+    /** Landmark i was associated this step: its score (landmark_existence), its hit count
+     * (tentative_hits; not counted without). */
     void markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const;
     /** landmark_existence: + existence_hit for landmark i (seen this step). */
     void updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const;
@@ -468,8 +471,7 @@ private:
     double m_outliers = 0;
     double m_nisSum = 0;
     size_t m_nisCount = 0;
-    double m_powFactor = 1;  //!< [PF_options] powFactor of the current step  //!< a step with
-                             //!< measurements changed the weights since resampling
+    double m_powFactor = 1;  //!< [PF_options] powFactor of the current step
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

@@ -20,7 +20,8 @@ struct Landmark
     int32_t id = -1;                 //!< observation ID when associations are known, else -1
     float existence = 0;  //!< existence log-odds score (FastSlamPdf::TOptions::landmark_existence)
     uint32_t born = 0;    //!< the step it was created in
-    /** Associations since it was created (FastSlamPdf::TOptions::tentative_hits), saturating. */
+    /** Associations since it was created, saturating; counted only with
+     * FastSlamPdf::TOptions::tentative_hits > 0. */
     uint16_t hits = 0;
 };
 
