@@ -6,6 +6,11 @@ add_library(acslam
   src/Resampling.cpp
   src/FastSlamPdf.cpp
   src/FastSlamPdf_TOptions.cpp
+  src/FastSlamPdf_map.cpp
+  src/FastSlamPdf_closure.cpp
+  src/SharedPath.cpp
+  src/JointCompatibility.cpp
+  src/LoopClosure.cpp
   src/RawlogReader.cpp
   src/GroundTruth.cpp
   src/Metrics.cpp

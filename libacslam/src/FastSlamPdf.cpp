@@ -44,6 +44,8 @@ void FastSlamPdf::reset(size_t numParticles)
     m_outliers = 0;
     m_nisSum = 0;
     m_nisCount = 0;
+    m_closureWindow.clear();
+    m_closuresLastStep = m_closures = {};
 }
 
 void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
@@ -409,115 +411,14 @@ FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const Fa
 void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
                                    const Measurement& m, Scratch& scratch)
 {
-    p.landmarks.modify(index, [&](Landmark& lm)
-                       { updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R); });
-    markSeen(p, index, scratch);
-}
-
-void FastSlamPdf::markSeen(FastSlamParticle& p, size_t i, Scratch& scratch) const
-{
-    if (options.landmark_existence) updateScore(p, i, scratch);
-    if (options.tentative_hits == 0) return;  // no hit counts to keep
-    const uint16_t hits = p.landmarks[i].hits;
-    if (hits < std::numeric_limits<uint16_t>::max())
-        p.landmarks.modify(i, [](Landmark& lm) { lm.hits++; });
-    if (hits + 1u == options.tentative_hits)
-    {  // confirmed
-        const auto it = std::find(p.tentative.begin(), p.tentative.end(), uint32_t(i));
-        if (it != p.tentative.end()) p.tentative.erase(it);
-    }
-}
-
-void FastSlamPdf::updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const
-{
-    p.landmarks.modify(i,
+    p.landmarks.modify(index,
                        [&](Landmark& lm)
                        {
-                           lm.existence = static_cast<float>(std::min(
-                               options.existence_max, lm.existence + options.existence_hit));
+                           updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R);
+                           scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
+                           lm.seen = static_cast<uint32_t>(m_steps);
                        });
-    scratch.seen.push_back(static_cast<uint32_t>(i));
-}
-
-size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views,
-                                    size_t before, Scratch& scratch) const
-{
-    std::sort(scratch.seen.begin(), scratch.seen.end());
-    scratch.pruned.clear();
-    for (const SensorView& v : views)
-    {
-        if (!(v.maxRange > 0)) continue;  // no range limit: no evidence of absence
-        const TPose2D s = compose(p.pose, v.sensor);
-        std::array<double, SharedLandmarkMap::kTiers> radius;
-        radius.fill(v.maxRange);
-        p.landmarks.candidatesNear(s.x, s.y, radius, scratch.candidates);
-        // A landmark hidden behind a nearer one (an occluder of radius occluder_radius) gives
-        // no evidence of its absence.
-        const double occ = options.occluder_radius;
-        const auto occluded = [&](const Vector2& d, double r)
-        {
-            for (const uint32_t k : scratch.candidates)
-            {
-                const Vector2 e = p.landmarks[k].mean - Vector2(s.x, s.y);
-                const double rk = e.norm();
-                if (!(rk < r - occ) || !(rk > occ)) continue;
-                // the angle between the two directions against the occluder's half-width
-                const double angle = std::atan2(std::abs(e.x() * d.y() - e.y() * d.x()), e.dot(d));
-                if (angle < std::asin(occ / rk)) return true;
-            }
-            return false;
-        };
-        for (const uint32_t i : scratch.candidates)
-        {
-            if (i >= before || std::binary_search(scratch.seen.begin(), scratch.seen.end(), i))
-                continue;
-            const Landmark& lm = p.landmarks[i];
-            const double dx = lm.mean[0] - s.x, dy = lm.mean[1] - s.y;
-            const double r = std::hypot(dx, dy);
-            const double spread = eigenvalueBound(lm.cov);
-            const double marginR = 3 * std::sqrt(v.varRange + spread);
-            if (!(r > v.minRange + marginR && r < v.maxRange - marginR)) continue;
-            if (v.halfFov < M_PI)
-            {
-                const double marginB = 3 * std::sqrt(v.varBearing + spread / (r * r));
-                if (!(std::abs(wrapAngle(std::atan2(dy, dx) - s.phi)) < v.halfFov - marginB))
-                    continue;
-            }
-            if (occ > 0 && occluded(Vector2(dx, dy), r)) continue;
-            p.landmarks.modify(
-                i, [&](Landmark& l) { l.existence -= static_cast<float>(options.existence_miss); });
-            if (p.landmarks[i].existence < options.existence_prune_below)
-                scratch.pruned.push_back(i);
-        }
-    }
-    // Descending, so that each landmark moved into a freed slot is one that stays.
-    std::sort(scratch.pruned.rbegin(), scratch.pruned.rend());
-    scratch.pruned.erase(std::unique(scratch.pruned.begin(), scratch.pruned.end()),
-                         scratch.pruned.end());
-    eraseLandmarks(p, scratch.pruned);
-    return scratch.pruned.size();
-}
-
-size_t FastSlamPdf::expireTentative(FastSlamParticle& p, Scratch& scratch) const
-{
-    scratch.pruned.clear();
-    for (const uint32_t i : p.tentative)
-        if (m_steps - p.landmarks[i].born >= options.tentative_window) scratch.pruned.push_back(i);
-    std::sort(scratch.pruned.rbegin(), scratch.pruned.rend());
-    eraseLandmarks(p, scratch.pruned);
-    return scratch.pruned.size();
-}
-
-void FastSlamPdf::eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices)
-{
-    for (const uint32_t i : indices)
-    {
-        const auto last = static_cast<uint32_t>(p.landmarks.size() - 1);
-        auto& t = p.tentative;
-        t.erase(std::remove(t.begin(), t.end(), i), t.end());
-        if (i != last) std::replace(t.begin(), t.end(), last, i);  // it moves into slot i
-        p.landmarks.eraseByMovingLast(i);
-    }
+    markSeen(p, index, scratch);
 }
 
 void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m,
@@ -539,7 +440,8 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
     }
     Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
     if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
-    lm.born = static_cast<uint32_t>(m_steps);
+    lm.born = lm.seen = static_cast<uint32_t>(m_steps);
+    p.newLandmarkStep = static_cast<uint32_t>(m_steps);
     if (options.tentative_hits > 0)
         p.tentative.push_back(static_cast<uint32_t>(p.landmarks.size()));
     p.landmarks.push_back(lm);
@@ -564,19 +466,20 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                                  const std::vector<SensorView>& views,
                                  mrpt::random::CRandomGenerator& rng, Scratch& scratch)
 {
-    const size_t before = p.landmarks.size();
     scratch.seen.clear();
     const Matrix3 J = composeJacobianIncrement(p.pose);
     PoseGaussian pose;
     pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
+    const Matrix3 noise = pose.cov;
 
     double stepLogLik = 0;  // the log-likelihood of this step's measurements
     switch (options.algorithm)
     {
         case Algorithm::FastSLAM1:
         {
-            p.pose = compose(p.pose, motion.sample(rng));
-            p.mean = p.pose;
+            pose.mean = compose(p.pose, motion.sample(rng));
+            stepLogLik += closeLoop(p, pose, scratch);
+            p.pose = p.mean = pose.mean;
             planScan(scratch, p, p.pose, nullptr, measurements, false);
             for (const uint32_t j : scratch.order)
             {
@@ -592,7 +495,12 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 stepLogLik +=
                     isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a, scratch);
                 p.landmarks.modify(a.index,
-                                   [&](Landmark& lm) { updateLandmark(lm, a.pred, m.z, m.R); });
+                                   [&](Landmark& lm)
+                                   {
+                                       updateLandmark(lm, a.pred, m.z, m.R);
+                                       scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
+                                       lm.seen = static_cast<uint32_t>(m_steps);
+                                   });
                 markSeen(p, a.index, scratch);
             }
             break;
@@ -602,6 +510,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             // Proposal: the odometry prediction corrected by every associated measurement in
             // turn; weight: each measurement's likelihood under the proposal so far.
             pose.mean = compose(p.pose, motion.mean());
+            stepLogLik += closeLoop(p, pose, scratch);
             auto& updates = scratch.updates;  // reused: no allocation once grown
             updates.clear();
             planScan(scratch, p, pose.mean, &pose.cov, measurements, false);
@@ -652,6 +561,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                 F(1, 2) = u.x * c - u.y * s;
                 pose.cov += F * p.meanCov * F.transpose();
             }
+            stepLogLik += closeLoop(p, pose, scratch);
             const Matrix3* poseCov = options.pose_uncertainty_in_association ? &pose.cov : nullptr;
             planScan(scratch, p, pose.mean, poseCov, measurements, true);
             for (const uint32_t j : scratch.order)
@@ -682,9 +592,13 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
             break;
         }
     }
+    // The pose the step mapped from: FastSLAM 1.0 and 2.0 map from the drawn pose, CESLAM and
+    // ACSLAM from the corrected mean.
+    const bool fromMean =
+        options.algorithm == Algorithm::CESLAM || options.algorithm == Algorithm::ACSLAM;
+    recordStep(p, fromMean ? p.mean : p.pose, noise, scratch);
     logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
-    if (options.landmark_existence)
-        scratch.prunedTotal += updateExistence(p, views, before, scratch);
+    if (options.landmark_existence) scratch.prunedTotal += updateExistence(p, views, scratch);
     if (options.tentative_hits > 0) scratch.prunedTotal += expireTentative(p, scratch);
 }
 
@@ -788,6 +702,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         m_cellSize = (m.maxRange > 0 ? m.maxRange : 4 * m.z[0]) / 8;
         if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
     }
+    updateClosureWindow(measurements);
     const size_t n = m_particles.size();
     if (options.num_threads == 0)
     {
@@ -826,13 +741,16 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             if (e) std::rethrow_exception(e);
     }
     recoverFromUnderflow(logWBefore);
+    m_closuresLastStep = {};
     for (Scratch& sc : m_scratch)
     {
         m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
         m_outliers += static_cast<double>(std::exchange(sc.outliers, 0)) / static_cast<double>(n);
         m_nisSum += std::exchange(sc.nisSum, 0.0);
         m_nisCount += std::exchange(sc.nisCount, 0);
+        m_closuresLastStep += std::exchange(sc.closures, {});
     }
+    m_closures += m_closuresLastStep;
     m_steps++;
 }
 

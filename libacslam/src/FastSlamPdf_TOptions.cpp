@@ -18,6 +18,16 @@ using detail::atLeastOne;
 using detail::nonNegative;
 using detail::positive;
 
+/** A member of the loop-closure options, as option() takes it. */
+template <typename T>
+auto closure(T LoopClosureOptions::*member)
+{
+    return [member](auto& o) -> auto&
+    {
+        return o.closure.*member;
+    };
+}
+
 /** Every [FastSLAM] key but the motion model's, in the order they are written. */
 const std::vector<detail::Option<O>>& declarations()
 {
@@ -124,6 +134,46 @@ const std::vector<detail::Option<O>>& declarations()
                 [](unsigned v) { return v <= 1000; }, "must be at most 1000"),
             option<O>("tentative_window", &O::tentative_window,
                       "steps a tentative landmark has to be confirmed", atLeastOne, "must be >= 1"),
+            option<O>("loop_closure", closure(&LoopClosureOptions::mode),
+                      "None | Relocate (a joint match of the recent measurements with landmarks "
+                      "last seen long ago, under the drift the path allows, moves the pose) | "
+                      "CorrectMap (and relaxes the path since the loop began with the landmarks "
+                      "mapped on it, merging those that then coincide with old ones)"),
+            option<O>("closure_min_pairs", closure(&LoopClosureOptions::min_pairs),
+                      "pairings of old landmarks a joint match needs to close a loop", atLeastOne,
+                      "must be >= 1"),
+            option<O>(
+                "closure_window", closure(&LoopClosureOptions::window),
+                "steps of measurements matched jointly (1: this step's), each from its pose",
+                [](unsigned v) { return v >= 1 && v <= 1000; }, "must be in [1, 1000]"),
+            option<O>("closure_max_jump", closure(&LoopClosureOptions::max_jump),
+                      "largest correction a closure can make: old landmarks are looked for "
+                      "within this distance of the measurements' reach [m]",
+                      positive, "must be > 0"),
+            option<O>("closure_drift_ratio", closure(&LoopClosureOptions::drift_ratio),
+                      "a landmark is old (searched in the drift gate) when the drift since it "
+                      "was last seen widens its innovation covariance by more than this factor",
+                      positive, "must be > 0"),
+            option<O>(
+                "closure_joint_probability", closure(&LoopClosureOptions::joint_probability),
+                "chi-square quantile of the joint test and of the correction's significance",
+                [](double v) { return v > 0 && v < 1; }, "must be in (0, 1)"),
+            option<O>("closure_max_nodes", closure(&LoopClosureOptions::max_nodes),
+                      "joint-search nodes per particle and step", atLeastOne, "must be >= 1"),
+            option<O>("closure_merge_sigma", closure(&LoopClosureOptions::merge_sigma),
+                      "CorrectMap: a moved landmark merges with an old one within this "
+                      "Mahalanobis distance [sigma]; 0: no merging",
+                      nonNegative, "must be >= 0"),
+            option<O>("closure_inflate", closure(&LoopClosureOptions::inflate),
+                      "CorrectMap: a moved landmark's covariance grows by what the correction "
+                      "leaves uncertain about the pose it was created from"),
+            option<O>("closure_relax_noise", closure(&LoopClosureOptions::relax_noise),
+                      "CorrectMap: the per-step noise the correction is spread by: Motion (the "
+                      "odometry's) | Posterior (the pose's uncertainty after each step's "
+                      "measurements)"),
+            option<O>("closure_path_window", closure(&LoopClosureOptions::path_window),
+                      "steps of path each particle keeps (longer loops are relaxed from its "
+                      "start); 0: all"),
             option<O>("likelihood_dof", &O::likelihood_dof,
                       "degrees of freedom of the Student-t likelihood of each associated "
                       "measurement (heavy tails: an outlier cannot erase a particle); 0: "

@@ -371,6 +371,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
         rec.ess = effectiveSampleSize(pdf.logWeights());
         rec.landmarks = pdf.bestParticle().landmarks.size();
         rec.pose_cov = pdf.weightedPoseCovariance();
+        rec.closures = pdf.lastStepClosures();
         r.filter_cpu_s += rec.cpu_s;
         sumParticles += rec.particles;
         r.min_particles = std::min(r.min_particles, rec.particles);
@@ -387,6 +388,7 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
     r.underflow_steps = pdf.underflowSteps();
     r.outlier_measurements = pdf.outlierMeasurements();
     r.mean_nis = pdf.meanNis();
+    r.closures = pdf.closures();
     r.landmarks = pdf.bestParticle().landmarks.toVector();
     for (const auto& p : pdf.m_particles) r.finalParticles.push_back(p.d.pose);
     clearMetrics(r);
@@ -708,6 +710,16 @@ std::string metricsJson(const SlamResult& r)
         {"underflow_steps", std::to_string(r.underflow_steps)},
         {"outlier_measurements", num(r.outlier_measurements)},
         {"mean_nis", num(r.mean_nis)},
+        {"closures_detected", std::to_string(r.closures.detected)},
+        {"closures_accepted", std::to_string(r.closures.accepted)},
+        {"closure_steps", std::to_string(std::count_if(r.steps.begin(), r.steps.end(),
+                                                       [](const StepRecord& s)
+                                                       { return s.closures.accepted > 0; }))},
+        {"mean_closure_jump_m",
+         num(r.closures.accepted ? r.closures.jump / static_cast<double>(r.closures.accepted)
+                                 : kNaN)},
+        {"landmarks_moved", std::to_string(r.closures.moved)},
+        {"landmarks_merged", std::to_string(r.closures.merged)},
         {"note", quoted(r.note)},
     };
     std::string out = "{\n";
@@ -753,7 +765,8 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
     {
         auto f = open("steps.csv");
         f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m,std_x_m,"
-             "std_y_m,std_yaw_deg\n";
+             "std_y_m,std_yaw_deg,closures_detected,closures_accepted,closure_jump_m,"
+             "landmarks_moved,landmarks_merged\n";
         for (size_t k = 0; k < r.steps.size(); k++)
         {
             const auto& s = r.steps[k];
@@ -769,7 +782,11 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
             }
             else
                 f << ",,,";
-            f << "\n";
+            const ClosureStats& c = s.closures;  // jump: mean over the particles that closed
+            std::snprintf(buf, sizeof(buf), ",%zu,%zu,%.6g,%zu,%zu", c.detected, c.accepted,
+                          c.accepted ? c.jump / static_cast<double>(c.accepted) : 0.0, c.moved,
+                          c.merged);
+            f << buf << "\n";
         }
     }
     open("metrics.json") << metricsJson(r);

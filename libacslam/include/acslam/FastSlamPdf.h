@@ -7,8 +7,10 @@
 #pragma once
 
 #include <acslam/LandmarkEKF.h>
+#include <acslam/LoopClosure.h>
 #include <acslam/MotionModel.h>
 #include <acslam/SharedLandmarkMap.h>
+#include <acslam/SharedPath.h>
 #include <mrpt/bayes/CParticleFilterCapable.h>
 #include <mrpt/bayes/CParticleFilterData.h>
 #include <mrpt/obs/obs_frwds.h>
@@ -100,6 +102,29 @@ struct FastSlamParticle
     SharedLandmarkMap landmarks;
     /** tentative_hits: indices of the landmarks not yet confirmed (in creation order). */
     std::vector<uint32_t> tentative;
+    /** Loop closure on: the poses each step mapped from (copy-on-write, like the map). */
+    SharedPath path;
+    /** The last step in which a measurement started a new landmark (none: UINT32_MAX). */
+    uint32_t newLandmarkStep = UINT32_MAX;
+    /** The last time the particle found landmarks it had not seen for a while (what ties its
+     * pose to an older part of its map; see ClosureSync). */
+    ClosureSync sync;
+};
+
+/** What the particles' loop-closure checks found in one step, or in all so far. */
+struct ClosureStats
+{
+    size_t detected = 0;  //!< particles whose joint match with old landmarks succeeded
+    size_t accepted = 0;  //!< particles that closed a loop (moved, and relaxed with CorrectMap)
+    double jump = 0;      //!< sum over those particles of the position correction [m]
+    size_t moved = 0;     //!< landmarks moved by the relaxations, summed over the particles
+    size_t merged = 0;    //!< landmarks merged into older ones, summed over the particles
+    ClosureStats& operator+=(const ClosureStats& o)
+    {
+        detected += o.detected, accepted += o.accepted, jump += o.jump;
+        moved += o.moved, merged += o.merged;
+        return *this;
+    }
 };
 
 /** Particle PDF over (robot pose, landmark map) for range-bearing FastSLAM.
@@ -249,6 +274,8 @@ public:
         TPose2D sensor_pose{0, 0, 0};         //!< [m, m, rad]; INI yaw in degrees
 
         MotionModelOptions motion;
+        /** Loop closure: keys loop_closure and closure_* (off: the other keys' behaviour). */
+        LoopClosureOptions closure;
     };
     TOptions options;
 
@@ -321,6 +348,10 @@ public:
      * factor below exp(-744), zero as a double, or not finite). Log weights keep such a step
      * meaningful; if no weight is finite any more, all become equal. */
     size_t underflowSteps() const { return m_underflowSteps; }
+    /** The loop closures of the last step (summed over its particles). */
+    const ClosureStats& lastStepClosures() const { return m_closuresLastStep; }
+    /** The loop closures of every step so far. */
+    const ClosureStats& closures() const { return m_closures; }
 
     // The step, for both proposals MRPT may call (the `algorithm` option decides):
     void prediction_and_update_pfStandardProposal(
@@ -393,6 +424,9 @@ private:
         size_t outliers = 0;           //!< (particle, measurement) outliers, not yet counted
         double nisSum = 0;             //!< meanNis(): not yet counted
         size_t nisCount = 0;
+        ClosureStats closures;  //!< this step's, not yet counted
+        /** The earliest step in which a landmark associated this step had last been seen. */
+        uint32_t oldestSeen = UINT32_MAX;
     };
     SensorView viewOf(const mrpt::obs::CObservationBearingRange& obs) const;
     /** Landmark i was associated this step: its score (landmark_existence), its hit count
@@ -401,9 +435,9 @@ private:
     /** landmark_existence: + existence_hit for landmark i (seen this step). */
     void updateScore(FastSlamParticle& p, size_t i, Scratch& scratch) const;
     /** landmark_existence: negative evidence for the landmarks in view of `views` that were not
-     * seen, and removal of those that fall below the threshold; `before`: the map's size
-     * before this step (newer landmarks were just created). Returns the count removed. */
-    size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views, size_t before,
+     * seen (but for those created this step), and removal of those that fall below the
+     * threshold. Returns the count removed. */
+    size_t updateExistence(FastSlamParticle& p, const std::vector<SensorView>& views,
                            Scratch& scratch) const;
     /** tentative_hits: whether landmark i is not yet confirmed. */
     bool isTentative(const FastSlamParticle& p, int i) const
@@ -459,6 +493,17 @@ private:
                         const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
                         Scratch& scratch);
     void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m, Scratch& scratch);
+    /** Loop closure (options.closure): checks the window's measurements against p's old
+     * landmarks from its prior `pose` (this step's prediction) and applies what it finds
+     * (moves `pose`; CorrectMap: relaxes p's path and map). Returns the log weight factor. */
+    double closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& scratch) const;
+    /** Loop closure on: records this step into p's path, the pose `mapped` it mapped from and
+     * the motion noise `noise` (world frame) that the step added. */
+    void recordStep(FastSlamParticle& p, const TPose2D& mapped, const Matrix3& noise,
+                    Scratch& scratch) const;
+    /** The window of loop closure: this step's measurements and those of the window's earlier
+     * steps (as every particle sees them). */
+    void updateClosureWindow(const std::vector<Measurement>& measurements);
     /** EKF update of landmark `index` of `p` with m, predicted from pose x. */
     void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x, const Measurement& m,
                           Scratch& scratch);
@@ -472,6 +517,8 @@ private:
     double m_nisSum = 0;
     size_t m_nisCount = 0;
     double m_powFactor = 1;  //!< [PF_options] powFactor of the current step
+    std::vector<ClosureObservation> m_closureWindow;
+    ClosureStats m_closuresLastStep, m_closures;
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

@@ -20,6 +20,7 @@ struct Landmark
     int32_t id = -1;                 //!< observation ID when associations are known, else -1
     float existence = 0;  //!< existence log-odds score (FastSlamPdf::TOptions::landmark_existence)
     uint32_t born = 0;    //!< the step it was created in
+    uint32_t seen = 0;    //!< the last step it was associated in (or created)
     /** Associations since it was created, saturating; counted only with
      * FastSlamPdf::TOptions::tentative_hits > 0. */
     uint16_t hits = 0;

@@ -98,6 +98,7 @@ struct StepRecord
     std::optional<double> position_error_m;  //!< vs ground truth
     std::optional<double> yaw_error_rad;
     std::optional<double> nees;  //!< pose NEES (with yaw) or position NEES (without)
+    ClosureStats closures;       //!< the step's loop closures, over its particles
 };
 
 /** Result of a run. */
@@ -139,6 +140,7 @@ struct SlamResult
     double outlier_measurements = 0;
     /** FastSlamPdf::meanNis(): about 2 when the filter's innovation covariance is right. */
     double mean_nis = std::numeric_limits<double>::quiet_NaN();
+    ClosureStats closures;                //!< every step's loop closures, over the particles
     std::vector<TPose2D> finalParticles;  //!< particle poses after the last step (filters)
     std::string note;                     //!< e.g. "odometry only" (MRPT's RBPF without laser)
     /** false: stopped early (a StepObserver said so, e.g. on SIGINT): `steps` covers the first
