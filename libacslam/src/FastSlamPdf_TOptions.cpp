@@ -150,6 +150,15 @@ const std::vector<detail::Option<O>>& declarations()
                       "largest correction a closure can make: old landmarks are looked for "
                       "within this distance of the measurements' reach [m]",
                       positive, "must be > 0"),
+            degreesOption<O>(
+                "closure_max_turn_deg", closure(&LoopClosureOptions::max_turn),
+                "largest heading correction a closure can make [deg]; with closure_max_jump "
+                "it caps the drift allowed at a third of each",
+                [](double v) { return v > 0 && v <= 180; }, "must be in (0, 180]"),
+            option<O>("closure_min_travel", closure(&LoopClosureOptions::min_travel),
+                      "a landmark is old only once the robot has driven this far since it last "
+                      "saw it [m]; 0: twice the sensor's maximum range",
+                      nonNegative, "must be >= 0"),
             option<O>("closure_drift_ratio", closure(&LoopClosureOptions::drift_ratio),
                       "a landmark is old (searched in the drift gate) when the drift since it "
                       "was last seen widens its innovation covariance by more than this factor",
@@ -158,6 +167,10 @@ const std::vector<detail::Option<O>>& declarations()
                 "closure_joint_probability", closure(&LoopClosureOptions::joint_probability),
                 "chi-square quantile of the joint test and of the correction's significance",
                 [](double v) { return v > 0 && v < 1; }, "must be in (0, 1)"),
+            option<O>("closure_max_chance", closure(&LoopClosureOptions::max_chance),
+                      "a match is applied only if chance alone would give fewer matches as "
+                      "large as it (in its gates, among the old landmarks around) than this",
+                      positive, "must be > 0"),
             option<O>("closure_max_nodes", closure(&LoopClosureOptions::max_nodes),
                       "joint-search nodes per particle and step", atLeastOne, "must be >= 1"),
             option<O>("closure_merge_sigma", closure(&LoopClosureOptions::merge_sigma),
@@ -167,6 +180,14 @@ const std::vector<detail::Option<O>>& declarations()
             option<O>("closure_inflate", closure(&LoopClosureOptions::inflate),
                       "CorrectMap: a moved landmark's covariance grows by what the correction "
                       "leaves uncertain about the pose it was created from"),
+            option<O>("closure_drift_noise", closure(&LoopClosureOptions::drift_noise),
+                      "the per-step noise whose sum bounds the drift since a landmark was last "
+                      "seen: Motion (the odometry's) | Posterior (the pose's uncertainty after "
+                      "each step's measurements)"),
+            option<O>("closure_relax", closure(&LoopClosureOptions::relax),
+                      "CorrectMap: Chain (the linear smoother of the odometry chain) | Split "
+                      "(the heading correction spread by heading noise, then the position by "
+                      "position noise)"),
             option<O>("closure_relax_noise", closure(&LoopClosureOptions::relax_noise),
                       "CorrectMap: the per-step noise the correction is spread by: Motion (the "
                       "odometry's) | Posterior (the pose's uncertainty after each step's "

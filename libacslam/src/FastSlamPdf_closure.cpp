@@ -23,7 +23,8 @@ void FastSlamPdf::updateClosureWindow(const std::vector<Measurement>& measuremen
     win.erase(std::remove_if(win.begin(), win.end(),
                              [&](const ClosureObservation& o) { return o.step + w <= m_steps; }),
               win.end());
-    for (const Measurement& m : measurements) win.push_back({m_steps, m.z, m.R, m.sensor, m.id});
+    for (const Measurement& m : measurements)
+        win.push_back({m_steps, m.z, m.R, m.sensor, m.id, m.maxRange});
 }
 
 double FastSlamPdf::closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& scratch) const
@@ -51,16 +52,21 @@ double FastSlamPdf::closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& 
     ClosureOutcome c = closer.detect(p.landmarks, p.path, m_steps, pose, m_closureWindow, p.sync,
                                      options.use_landmark_ids ? &indexOfId : nullptr);
     scratch.closures.detected += c.detected;
+    if (c.detected && std::getenv("ACSLAM_DEBUG_CHANCE"))
+        std::fprintf(stderr, "detect step %zu pairs %zu chance %.3g accepted %d jump %.2f\n",
+                     m_steps, c.pairs.size(), c.chance, int(c.accepted),
+                     std::hypot(c.delta[0], c.delta[1]));
     if (!c.accepted) return 0;
     if (std::getenv("ACSLAM_DEBUG_CLOSURE"))
-        std::fprintf(
-            stderr,
-            "closure step %zu anchor %zu pairs %zu delta %.3f %.3f %.3f deg D %.3f %.3f %.3f deg\n",
-            m_steps, c.anchor, c.pairs.size(), c.delta[0], c.delta[1], c.delta[2] * 180 / M_PI,
-            std::sqrt(c.driftCov(0, 0)), std::sqrt(c.driftCov(1, 1)),
-            std::sqrt(c.driftCov(2, 2)) * 180 / M_PI);
+        std::fprintf(stderr,
+                     "closure step %zu chance %.2g anchor %zu pairs %zu delta %.3f %.3f %.3f deg D "
+                     "%.3f %.3f %.3f deg\n",
+                     m_steps, c.anchor, c.pairs.size(), c.delta[0], c.delta[1],
+                     c.delta[2] * 180 / M_PI, std::sqrt(c.driftCov(0, 0)),
+                     std::sqrt(c.driftCov(1, 1)), std::sqrt(c.driftCov(2, 2)) * 180 / M_PI);
     closer.apply(c, p.landmarks, p.path, m_steps, pose, options.use_landmark_ids);
     eraseLandmarks(p, c.merged);
+    p.sync.closed = static_cast<uint32_t>(m_steps);
     scratch.closures.accepted++;
     scratch.closures.jump += std::hypot(c.delta[0], c.delta[1]);
     scratch.closures.moved += c.moved;
@@ -79,7 +85,10 @@ void FastSlamPdf::recordStep(FastSlamParticle& p, const TPose2D& mapped, const M
     p.path.push_back(mapped, noise, none ? noise : p.meanCov, options.closure.path_window);
     // A landmark not seen last step was found again: the pose is tied to its part of the map.
     if (oldest != UINT32_MAX && size_t(oldest) + 1 < m_steps)
-        p.sync = {static_cast<uint32_t>(m_steps), oldest};
+    {
+        p.sync.step = static_cast<uint32_t>(m_steps);
+        p.sync.seen = oldest;
+    }
 }
 
 }  // namespace acslam

@@ -82,7 +82,7 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
         }
         else if (path.has(s) && s < step)
         {
-            f = {path[s].pose, path.drift(s, last, pt) + prior.cov, true};
+            f = {path[s].pose, path.drift(s, last, pt, m_opt.drift_noise) + prior.cov, true};
         }
         if (!f.usable) continue;
         reach = std::max(reach, std::hypot(f.pose.x - pt.x(), f.pose.y - pt.y()) + window[o].z[0] +
@@ -96,11 +96,19 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
         Matrix3 D;
     };
     std::vector<Old> old;
+    double minTravel = m_opt.min_travel;
+    if (!(minTravel > 0))
+        for (const auto& w : window) minTravel = std::max(minTravel, 2 * w.maxRange);
+    if (sync.closed != UINT32_MAX && path.has(sync.closed) &&
+        path[last].travelled - path[sync.closed].travelled < minTravel / 2)
+        return out;  // just closed a loop
     const auto consider = [&](uint32_t i)
     {
         const Landmark& lm = map[i];
         if (static_cast<size_t>(lm.seen) + 1 >= step) return;  // seen last step: not old
-        old.push_back({i, driftSince(path, step, prior, lm.seen, sync)});
+        const size_t s = std::max<size_t>(lm.seen, path.begin());
+        if (path[last].travelled - path[s].travelled < minTravel) return;  // never left it
+        old.push_back({i, capped(driftSince(path, step, prior, lm.seen, sync, m_opt.drift_noise))});
     };
     std::vector<uint32_t> near;
     if (indexOfId)
@@ -196,10 +204,38 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
         out.pairs.emplace_back(o, old[k].index);
         out.anchor = std::max<size_t>(out.anchor, map[old[k].index].seen);
     }
+    // How many matches as large as this one chance would give: the seeds (two pairings fix a
+    // correction) times, for each further pairing, the chance that some old landmark falls in
+    // its gate (the landmarks' density times the gate's area in the plane).
+    {
+        const double radius = reach + m_opt.max_jump;
+        const double density = static_cast<double>(old.size()) / (M_PI * radius * radius);
+        double seeds = 0;
+        for (const auto& c : cands) seeds += static_cast<double>(c.size());
+        std::vector<double> area;
+        for (const auto& [o, k] : h.pairs)
+        {
+            Vector2 nu;
+            Matrix23 H;
+            Matrix2 Q;
+            problem.predict(o, k, h.delta, nu, H, Q);
+            const Matrix2 S = H * h.cov * H.transpose() + Q;
+            area.push_back(M_PI * m_gate2 * window[o].z[0] *
+                           std::sqrt(std::max(0.0, S.determinant())));
+        }
+        std::sort(area.begin(), area.end());
+        double chance = 0.5 * seeds * seeds;
+        for (size_t j = 0; j + 2 < area.size(); j++) chance *= std::min(1.0, density * area[j]);
+        const double others = static_cast<double>(withCandidates) - 2;
+        for (size_t j = 0; j + 2 < area.size(); j++)
+            chance *= (others - static_cast<double>(j)) / static_cast<double>(j + 1);
+        out.chance = chance;
+    }
     // Applied only if the match asks for a correction that its own uncertainty cannot explain.
     const double significance = h.delta.dot(h.cov.inverse() * h.delta);
     out.accepted = significance > mrpt::math::chi2inv(m_opt.joint_probability, 3) &&
                    std::hypot(h.delta[0], h.delta[1]) <= m_opt.max_jump &&
+                   std::abs(h.delta[2]) <= m_opt.max_turn && out.chance <= m_opt.max_chance &&
                    contradictions(map, near, out, prior, window) < 2;
     if (out.accepted) out.logWeight = -0.5 * h.delta.dot(out.driftCov.inverse() * h.delta);
     return out;
@@ -245,20 +281,34 @@ size_t LoopCloser::contradictions(const SharedLandmarkMap& map, const std::vecto
     return count;
 }
 
+/* The drift the path allows can be far wider than a filter that sees landmarks drifts (it is
+ * dead reckoning's, and a rawlog's odometry noise is often inflated for the proposal's sake):
+ * its position and heading standard deviations are capped at a third of max_jump and
+ * max_turn, the largest correction a closure may make, keeping its correlations. */
+Matrix3 LoopCloser::capped(const Matrix3& D) const
+{
+    const double sxy = std::sqrt(std::max({D(0, 0), D(1, 1), 0.0}));
+    const double sphi = std::sqrt(std::max(D(2, 2), 0.0));
+    const double kxy = sxy > m_opt.max_jump / 3 ? m_opt.max_jump / 3 / sxy : 1.0;
+    const double kphi = sphi > m_opt.max_turn / 3 ? m_opt.max_turn / 3 / sphi : 1.0;
+    const Eigen::DiagonalMatrix<double, 3> T(kxy, kxy, kphi);
+    return T * D * T;
+}
+
 Matrix3 LoopCloser::driftSince(const SharedPath& path, size_t step, const PoseGaussian& prior,
-                               size_t seen, const ClosureSync& sync)
+                               size_t seen, const ClosureSync& sync, PathNoise w)
 {
     const size_t last = step - 1;
     const Vector2 pt(prior.mean.x, prior.mean.y);
     const size_t a = std::min(std::max<size_t>(seen, path.begin()), last);
-    Matrix3 D = path.drift(a, last, pt);
+    Matrix3 D = path.drift(a, last, pt, w);
     if (sync.step != UINT32_MAX && path.has(sync.step) && sync.step <= last)
     {
         const size_t lo = std::max<size_t>(std::min<size_t>(sync.seen, a), path.begin());
         const size_t hi = std::min(std::max<size_t>(sync.seen, a), last);
         const auto& far = path[hi].pose;
         const Matrix3 via =
-            path.drift(sync.step, last, pt) + path.drift(lo, hi, Vector2(far.x, far.y));
+            path.drift(sync.step, last, pt, w) + path.drift(lo, hi, Vector2(far.x, far.y), w);
         if (via.trace() < D.trace()) D = via;
     }
     return D + prior.cov;
@@ -309,13 +359,14 @@ void LoopCloser::relax(ClosureOutcome& out, SharedLandmarkMap& map, SharedPath& 
     std::vector<TPose2D> before(n);
     std::vector<Vector3> change(n, Vector3::Zero());
     std::vector<Matrix3> leftOver(n, Matrix3::Zero());
+    for (size_t j = 0; j < n; j++) before[j] = path[a + j].pose;
+    if (m_opt.relax == Relaxation::Split) splitCorrection(out, path, a, step, prior, change);
     for (size_t j = 1; j < n; j++)
     {
         const size_t k = a + j;
-        before[j] = path[k].pose;
         const Vector2 pk(before[j].x, before[j].y);
         const Matrix3 Ckt = path.cross(a, k, pk, pt, w);
-        change[j] = Ckt * gain;
+        if (m_opt.relax == Relaxation::Chain) change[j] = Ckt * gain;
         if (m_opt.inflate)
         {
             const Matrix3 rest = path.drift(a, k, pk, w) - Ckt * Cf.solve(Ckt.transpose());
@@ -354,6 +405,50 @@ void LoopCloser::relax(ClosureOutcome& out, SharedLandmarkMap& map, SharedPath& 
                    });
         out.merged.push_back(static_cast<uint32_t>(i));
         out.moved++;
+    }
+}
+
+/* Split: the heading correction spread in proportion to each step's heading noise, each
+ * step's displacement turned by the heading correction at its start, then the position error
+ * left at the current pose spread in proportion to each step's position noise. */
+void LoopCloser::splitCorrection(const ClosureOutcome& out, const SharedPath& path, size_t a,
+                                 size_t step, const PoseGaussian& prior,
+                                 std::vector<Vector3>& change) const
+{
+    const size_t last = step - 1, n = step - a;
+    const size_t w = static_cast<size_t>(m_opt.relax_noise);
+    const auto sums = [&](size_t k) -> const NoiseSums& { return path[k].sums[w]; };
+    const auto heading = [&](size_t k)
+    { return (k == step ? sums(last).n[5] + prior.cov(2, 2) : sums(k).n[5]) - sums(a).n[5]; };
+    const auto position = [&](size_t k)
+    {
+        const NoiseSums& e = sums(std::min(k, last));
+        const double extra = k == step ? prior.cov(0, 0) + prior.cov(1, 1) : 0;
+        return e.n[0] + e.n[3] + extra - sums(a).n[0] - sums(a).n[3];
+    };
+    const double totalHeading = heading(step), totalPosition = position(step);
+    const auto fraction = [&](double part, double total, size_t k)
+    { return total > 0 ? part / total : static_cast<double>(k - a) / static_cast<double>(n); };
+    const auto poseAt = [&](size_t k) { return k == step ? prior.mean : path[k].pose; };
+    // Heading first: the positions each turned step's displacement leads to.
+    std::vector<Vector2> p(n + 1);
+    std::vector<double> turn(n + 1, 0.0);
+    p[0] = Vector2(path[a].pose.x, path[a].pose.y);
+    for (size_t j = 1; j <= n; j++)
+    {
+        const TPose2D x0 = poseAt(a + j - 1), x1 = poseAt(a + j);
+        turn[j] = fraction(heading(a + j), totalHeading, a + j) * out.delta[2];
+        const double c = std::cos(turn[j - 1]), s = std::sin(turn[j - 1]);
+        const double dx = x1.x - x0.x, dy = x1.y - x0.y;
+        p[j] = p[j - 1] + Vector2(c * dx - s * dy, s * dx + c * dy);
+    }
+    const Vector2 target = Vector2(prior.mean.x + out.delta[0], prior.mean.y + out.delta[1]);
+    const Vector2 rest = target - p[n];
+    for (size_t j = 1; j < n; j++)
+    {
+        const TPose2D x = poseAt(a + j);
+        const Vector2 q = p[j] + fraction(position(a + j), totalPosition, a + j) * rest;
+        change[j] = Vector3(q.x() - x.x, q.y() - x.y, turn[j]);
     }
 }
 

@@ -4,6 +4,7 @@
  */
 #include <acslam/SharedPath.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace acslam
@@ -64,6 +65,8 @@ void SharedPath::push_back(const TPose2D& pose, const Matrix3& motion, const Mat
     PathEntry& e = writable(k);
     e.pose = pose;
     const PathEntry* prev = k > m_begin ? &(*this)[k - 1] : nullptr;
+    e.travelled =
+        prev ? prev->travelled + std::hypot(pose.x - prev->pose.x, pose.y - prev->pose.y) : 0.0;
     const Matrix3* noise[2] = {&motion, &posterior};
     for (size_t w = 0; w < 2; w++)
         accumulate(e.sums[w], prev ? &prev->sums[w] : nullptr, pose, upper(*noise[w]));

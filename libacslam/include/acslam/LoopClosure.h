@@ -29,6 +29,17 @@ enum class LoopClosureMode
     CorrectMap  //!< Relocate, and the path since the loop began is relaxed with its landmarks
 };
 
+/** How CorrectMap spreads a closing correction over the loop's path. */
+enum class Relaxation
+{
+    /** The linear smoother of the odometry chain: step k moves by C_kt C^-1 delta (C_kt the
+     * path's cross-covariance of step k's pose with the current one). */
+    Chain,
+    /** The heading correction in proportion to each step's heading noise (each displacement
+     * turned with it), then the position left in proportion to each step's position noise. */
+    Split
+};
+
 /** Loop-closure settings ([FastSLAM] keys loop_closure and closure_*). */
 struct LoopClosureOptions
 {
@@ -40,6 +51,12 @@ struct LoopClosureOptions
     /** Old landmarks are looked for within this distance of where the window's measurements
      * could be [m]: the largest correction a closure can make. */
     double max_jump = 10;
+    /** The largest heading correction a closure can make [rad]; INI key in degrees. With
+     * max_jump, caps the drift the path allows at a third of each. */
+    double max_turn = 10 * M_PI / 180;
+    /** A landmark is old only once the robot has driven this far since it last saw it (it
+     * left and came back) [m]; 0: twice the sensor's maximum range (none if unlimited). */
+    double min_travel = 0;
     /** A landmark is old (searched with the drift gate, not the usual one) when the drift
      * since it was last seen widens its innovation covariance by more than this factor in
      * some direction (the largest eigenvalue of S^-1 H D H^T). */
@@ -47,12 +64,18 @@ struct LoopClosureOptions
     /** Chi-square quantile of the joint test and of the significance of the correction. */
     double joint_probability = 0.999;
     unsigned max_nodes = 2000;  //!< joint search budget per particle and step
+    /** A match is applied only if chance alone would give fewer matches as large as it (in
+     * the gates it was found in, among the old landmarks around) than this. */
+    double max_chance = 0.01;
     /** CorrectMap: a landmark moved by the relaxation merges with an old one within this
      * Mahalanobis distance (sum of both covariances) [sigma]; 0: no merging. */
     double merge_sigma = 3;
     /** CorrectMap: a moved landmark's covariance grows by what the correction leaves
      * uncertain about the pose it was created from, so that later sightings can move it. */
     bool inflate = false;
+    /** The per-step noise whose sum bounds the drift (the gate of old landmarks). */
+    PathNoise drift_noise = PathNoise::Motion;
+    Relaxation relax = Relaxation::Chain;  //!< CorrectMap: how the correction is spread
     /** CorrectMap: the per-step noise the relaxation spreads the correction by. */
     PathNoise relax_noise = PathNoise::Posterior;
     /** Steps of path each particle keeps (loops longer than this are relaxed from its start);
@@ -63,11 +86,12 @@ struct LoopClosureOptions
 /** One measurement of the closure window, as every particle sees it. */
 struct ClosureObservation
 {
-    size_t step;     //!< the step it was made at
-    Vector2 z;       //!< (range, bearing)
-    Matrix2 R;       //!< noise covariance
-    TPose2D sensor;  //!< sensor pose on the robot
-    int32_t id;      //!< landmarkID (-1: unknown)
+    size_t step;      //!< the step it was made at
+    Vector2 z;        //!< (range, bearing)
+    Matrix2 R;        //!< noise covariance
+    TPose2D sensor;   //!< sensor pose on the robot
+    int32_t id;       //!< landmarkID (-1: unknown)
+    double maxRange;  //!< the sensor's maximum range [m]; <= 0: unlimited
 };
 
 /** The last time a particle associated landmarks it had not seen for a while: at step `step`
@@ -78,6 +102,9 @@ struct ClosureSync
 {
     uint32_t step = UINT32_MAX;  //!< UINT32_MAX: none
     uint32_t seen = 0;
+    /** The particle's last accepted closure (UINT32_MAX: none): no other is looked for until
+     * the robot has driven min_travel / 2 since. */
+    uint32_t closed = UINT32_MAX;
 };
 
 /** What one particle's closure check found and did. */
@@ -94,7 +121,9 @@ struct ClosureOutcome
     size_t anchor = 0;
     std::vector<std::pair<uint32_t, uint32_t>> pairs;  //!< (window observation, landmark)
     size_t nodes = 0;                                  //!< joint-search nodes
-    size_t moved = 0;                                  //!< landmarks moved by the relaxation
+    /** The number of matches as large as this one that chance alone would give. */
+    double chance = 0;
+    size_t moved = 0;  //!< landmarks moved by the relaxation
     /** Landmarks merged into older ones: to be erased, descending. */
     std::vector<uint32_t> merged;
     /** Log weight factor of the correction: the odometry prior of the path's deformation,
@@ -123,7 +152,7 @@ public:
      * last seen at step `seen`: the smaller of the drift since then along the path and the one
      * through the particle's last sync. */
     static Matrix3 driftSince(const SharedPath& path, size_t step, const PoseGaussian& prior,
-                              size_t seen, const ClosureSync& sync);
+                              size_t seen, const ClosureSync& sync, PathNoise noise);
 
     /** Applies an accepted closure: moves `prior` by the correction; CorrectMap: relaxes the
      * path of the steps (anchor, step) and moves the landmarks created on it, then lists in
@@ -139,6 +168,9 @@ private:
     size_t contradictions(const SharedLandmarkMap& map, const std::vector<uint32_t>& near,
                           const ClosureOutcome& out, const PoseGaussian& prior,
                           const std::vector<ClosureObservation>& window) const;
+    Matrix3 capped(const Matrix3& D) const;
+    void splitCorrection(const ClosureOutcome& out, const SharedPath& path, size_t a, size_t step,
+                         const PoseGaussian& prior, std::vector<Vector3>& change) const;
     void relax(ClosureOutcome& out, SharedLandmarkMap& map, SharedPath& path, size_t step,
                const PoseGaussian& prior) const;
     void merge(ClosureOutcome& out, SharedLandmarkMap& map,
@@ -149,6 +181,11 @@ private:
 };
 
 }  // namespace acslam
+
+MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Relaxation)
+MRPT_FILL_ENUM_CUSTOM_NAME(Relaxation::Chain, "Chain");
+MRPT_FILL_ENUM_CUSTOM_NAME(Relaxation::Split, "Split");
+MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PathNoise)
 MRPT_FILL_ENUM_CUSTOM_NAME(PathNoise::Motion, "Motion");

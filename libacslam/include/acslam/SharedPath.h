@@ -40,6 +40,7 @@ enum class PathNoise
 struct PathEntry
 {
     TPose2D pose{0, 0, 0};
+    double travelled = 0;           //!< distance driven since the path began [m]
     std::array<NoiseSums, 2> sums;  //!< indexed by PathNoise
 };
 
