@@ -89,6 +89,8 @@ Golden run(const Rawlog& log, Algorithm a, Preset preset, bool ids)
     c.slam.algorithm = a;
     c.slam.applyPreset(preset);
     c.slam.use_landmark_ids = ids;
+    // The records are of the filter without loop closure (a change of behaviour, not of speed).
+    c.slam.closure.mode = LoopClosureMode::None;
     c.run.random_seed = 7;
     const SlamResult r = runSlam(c, log, {});
     Golden g;

@@ -98,6 +98,8 @@ TEST_CASE(
         SlamConfig c = demoConfig(a, 1);
         c.slam.use_landmark_ids = true;
         c.slam.carry_pose_covariance = carry;
+        // The eq. 5 filter alone: a closure also relocates the pose (and lowers the NIS).
+        c.slam.closure.mode = LoopClosureMode::None;
         return runSlam(c).mean_nis;
     };
     const double fs2 = nis(Algorithm::FastSLAM2, false);

@@ -703,6 +703,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
     }
     updateClosureWindow(measurements);
+    screenClosures(motion);
     const size_t n = m_particles.size();
     if (options.num_threads == 0)
     {

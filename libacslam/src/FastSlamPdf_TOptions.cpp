@@ -36,7 +36,8 @@ const std::vector<detail::Option<O>>& declarations()
         auto preset = option<O>(
             "preset", &O::preset,
             "None | Paper (ACSLAM as the paper has it: resampling_schedule = EveryStep, "
-            "resampling_selection = Tournament) | Adaptive (the best adaptive configuration "
+            "resampling_selection = Tournament, loop_closure = None) | Adaptive (the best adaptive "
+            "configuration "
             "measured: count_rule = Ess, 10..20, WhenEssLow, Proportional) | Kld "
             "(KLD-sampling: epsilon 0.2, bins 0.2 m x 5 deg, 5..50); applied first, the keys "
             "below override it");
@@ -265,6 +266,7 @@ void FastSlamPdf::TOptions::applyPreset(Preset p)
     {
         resampling_schedule = ResamplingSchedule::EveryStep;
         resampling_selection = ResamplingSelection::Tournament;
+        closure.mode = LoopClosureMode::None;
     }
     if (p != Preset::Adaptive && p != Preset::Kld) return;
     resampling_schedule = ResamplingSchedule::WhenEssLow;

@@ -8,8 +8,6 @@
 #include <mrpt/math/distributions.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <utility>
 
@@ -27,43 +25,58 @@ void FastSlamPdf::updateClosureWindow(const std::vector<Measurement>& measuremen
         win.push_back({m_steps, m.z, m.R, m.sensor, m.id, m.maxRange});
 }
 
-double FastSlamPdf::closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& scratch) const
+LoopCloser FastSlamPdf::loopCloser() const
 {
-    const LoopClosureOptions& o = options.closure;
-    if (o.mode == LoopClosureMode::None) return 0;
-    // Unknown IDs: only after a measurement of the window's steps started a landmark, which
-    // is what a measurement of an old landmark outside the usual gate does.
-    if (!options.use_landmark_ids &&
-        !(p.newLandmarkStep != UINT32_MAX && m_steps - p.newLandmarkStep <= std::max(1u, o.window)))
-        return 0;
     const double T = options.association_threshold;
     // A single pairing's gate: the association gate, or (LogLikelihood, whose gate depends on
     // S) the chi-square quantile of the joint test.
     const double gate2 = options.association_threshold_type == ThresholdType::Mahalanobis
                              ? T * T
-                             : mrpt::math::chi2inv(o.joint_probability, 2);
-    const LoopCloser closer(o, gate2);
+                             : mrpt::math::chi2inv(options.closure.joint_probability, 2);
+    return LoopCloser(options.closure, gate2);
+}
+
+ClosureOutcome FastSlamPdf::detectClosure(const FastSlamParticle& p, const PoseGaussian& pose) const
+{
+    const LoopClosureOptions& o = options.closure;
+    // Unknown IDs: only after a measurement of the window's steps started a landmark, which
+    // is what a measurement of an old landmark outside the usual gate does.
+    if (o.mode == LoopClosureMode::None ||
+        (!options.use_landmark_ids && !(p.newLandmarkStep != UINT32_MAX &&
+                                        m_steps - p.newLandmarkStep <= std::max(1u, o.window))))
+        return {};
     const std::function<int(int32_t)> indexOfId = [&](int32_t id)
     {
         const std::shared_lock lock(m_idMutex.m);
         const auto it = m_idToIndex.find(id);
         return it == m_idToIndex.end() ? -1 : static_cast<int>(it->second);
     };
-    ClosureOutcome c = closer.detect(p.landmarks, p.path, m_steps, pose, m_closureWindow, p.sync,
-                                     options.use_landmark_ids ? &indexOfId : nullptr);
+    return loopCloser().detect(p.landmarks, p.path, m_steps, pose, m_closureWindow, p.sync,
+                               options.use_landmark_ids ? &indexOfId : nullptr);
+}
+
+void FastSlamPdf::screenClosures(const MotionModel& motion)
+{
+    m_closureScreen = false;
+    if (options.closure.mode == LoopClosureMode::None || m_particles.empty()) return;
+    // The heaviest particle at its odometry prediction stands for all: the others look only
+    // when it finds a closure (their maps share its ancestors'; this saves the search on
+    // every other step).
+    const FastSlamParticle& p = getMostLikelyParticle()->d;
+    const Matrix3 J = composeJacobianIncrement(p.pose);
+    PoseGaussian pose;
+    pose.mean = compose(p.pose, motion.mean());
+    pose.cov = J * motion.cov() * J.transpose();
+    m_closureScreen = detectClosure(p, pose).accepted;
+}
+
+double FastSlamPdf::closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& scratch) const
+{
+    if (!m_closureScreen) return 0;
+    const LoopCloser closer = loopCloser();
+    ClosureOutcome c = detectClosure(p, pose);
     scratch.closures.detected += c.detected;
-    if (c.detected && std::getenv("ACSLAM_DEBUG_CHANCE"))
-        std::fprintf(stderr, "detect step %zu pairs %zu chance %.3g accepted %d jump %.2f\n",
-                     m_steps, c.pairs.size(), c.chance, int(c.accepted),
-                     std::hypot(c.delta[0], c.delta[1]));
     if (!c.accepted) return 0;
-    if (std::getenv("ACSLAM_DEBUG_CLOSURE"))
-        std::fprintf(stderr,
-                     "closure step %zu chance %.2g anchor %zu pairs %zu delta %.3f %.3f %.3f deg D "
-                     "%.3f %.3f %.3f deg\n",
-                     m_steps, c.anchor, c.pairs.size(), c.delta[0], c.delta[1],
-                     c.delta[2] * 180 / M_PI, std::sqrt(c.driftCov(0, 0)),
-                     std::sqrt(c.driftCov(1, 1)), std::sqrt(c.driftCov(2, 2)) * 180 / M_PI);
     closer.apply(c, p.landmarks, p.path, m_steps, pose, options.use_landmark_ids);
     eraseLandmarks(p, c.merged);
     p.sync.closed = static_cast<uint32_t>(m_steps);

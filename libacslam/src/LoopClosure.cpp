@@ -62,8 +62,11 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
                                   const std::function<int(int32_t)>* indexOfId) const
 {
     ClosureOutcome out;
+    // Known IDs pair each measurement with its own landmark: one is a closure, and chance
+    // plays no part.
+    const size_t minPairs = indexOfId ? 1 : m_opt.min_pairs;
     if (m_opt.mode == LoopClosureMode::None || path.empty() || path.end() != step ||
-        window.size() < m_opt.min_pairs || map.empty())
+        window.size() < minPairs || map.empty())
         return out;
     const size_t last = step - 1;
     const Vector2 pt(prior.mean.x, prior.mean.y);
@@ -96,9 +99,9 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
         Matrix3 D;
     };
     std::vector<Old> old;
-    double minTravel = m_opt.min_travel;
-    if (!(minTravel > 0))
-        for (const auto& w : window) minTravel = std::max(minTravel, 2 * w.maxRange);
+    double sensorTravel = 0;
+    for (const auto& w : window) sensorTravel = std::max(sensorTravel, 2 * w.maxRange);
+    const double minTravel = m_opt.min_travel > 0 ? m_opt.min_travel : sensorTravel;
     if (sync.closed != UINT32_MAX && path.has(sync.closed) &&
         path[last].travelled - path[sync.closed].travelled < minTravel / 2)
         return out;  // just closed a loop
@@ -106,8 +109,7 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     {
         const Landmark& lm = map[i];
         if (static_cast<size_t>(lm.seen) + 1 >= step) return;  // seen last step: not old
-        const size_t s = std::max<size_t>(lm.seen, path.begin());
-        if (path[last].travelled - path[s].travelled < minTravel) return;  // never left it
+        if (!leftBehind(path, lm.seen, sensorTravel)) return;
         old.push_back({i, capped(driftSince(path, step, prior, lm.seen, sync, m_opt.drift_noise))});
     };
     std::vector<uint32_t> near;
@@ -140,14 +142,37 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     std::vector<std::vector<Candidate>> cands(window.size());
     size_t withCandidates = 0;
     size_t widest = 0;
+    // A radius about each measured point beyond which no old landmark can pass its drift gate
+    // (a Cartesian bound of the gate below, with a margin), so that most pairs cost no
+    // prediction: per landmark, its drift's position and heading deviations.
+    std::vector<std::pair<double, double>> spread(old.size());
+    for (size_t k = 0; k < old.size(); k++)
+    {
+        const Matrix3& D = old[k].D;
+        spread[k] = {std::sqrt(std::max(D(0, 0), D(1, 1)) + std::abs(D(0, 1))) +
+                         std::sqrt(eigenvalueBound(map[old[k].index].cov)),
+                     std::sqrt(std::max(D(2, 2), 0.0))};
+    }
+    const double g = std::sqrt(m_gate2);
     for (size_t o = 0; o < window.size(); o++)
     {
         if (!from[o].usable) continue;
         const auto& w = window[o];
+        const TPose2D sw = compose(from[o].pose, w.sensor);
+        const Vector2 c(sw.x + w.z[0] * std::cos(sw.phi + w.z[1]),
+                        sw.y + w.z[0] * std::sin(sw.phi + w.z[1]));
+        const double lever = (c - pt).norm();
+        const Matrix3& rel = from[o].relative;
+        const double own = std::sqrt(w.R(0, 0)) + w.z[0] * std::sqrt(w.R(1, 1)) +
+                           std::sqrt(std::max(rel(0, 0), rel(1, 1)) + std::abs(rel(0, 1))) +
+                           (lever + w.z[0]) * std::sqrt(std::max(rel(2, 2), 0.0));
         for (size_t k = 0; k < old.size(); k++)
         {
             const Landmark& lm = map[old[k].index];
             if (indexOfId && lm.id != w.id) continue;
+            const double reachable =
+                2 * g * (spread[k].first + lever * spread[k].second + own) + 1e-6;
+            if (!indexOfId && (lm.mean - c).squaredNorm() > reachable * reachable) continue;
             const RangeBearingPrediction pred = predictMeasurement(from[o].pose, w.sensor, lm.mean);
             const Matrix23 H = pred.H_x * movedJacobian(from[o].pose, pt, Vector3::Zero());
             const Matrix2 Q = innovationCovariance(lm, pred, w.R) +
@@ -163,7 +188,7 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
         }
         if (!cands[o].empty()) withCandidates++;
     }
-    if (withCandidates < m_opt.min_pairs) return out;
+    if (withCandidates < minPairs) return out;
 
     JointProblem problem;
     problem.priorCov = old[widest].D;
@@ -192,7 +217,8 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     jo.maxNodes = m_opt.max_nodes;
     const JointHypothesis h = jointCompatibility(problem, jo);
     out.nodes = h.nodes;
-    if (h.pairs.size() < m_opt.min_pairs) return out;
+    out.complete = h.complete;
+    if (h.pairs.size() < minPairs) return out;
 
     out.detected = true;
     out.step = step;
@@ -235,7 +261,8 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     const double significance = h.delta.dot(h.cov.inverse() * h.delta);
     out.accepted = significance > mrpt::math::chi2inv(m_opt.joint_probability, 3) &&
                    std::hypot(h.delta[0], h.delta[1]) <= m_opt.max_jump &&
-                   std::abs(h.delta[2]) <= m_opt.max_turn && out.chance <= m_opt.max_chance &&
+                   std::abs(h.delta[2]) <= m_opt.max_turn &&
+                   (indexOfId || out.chance <= m_opt.max_chance) &&
                    contradictions(map, near, out, prior, window) < 2;
     if (out.accepted) out.logWeight = -0.5 * h.delta.dot(out.driftCov.inverse() * h.delta);
     return out;
@@ -293,6 +320,14 @@ Matrix3 LoopCloser::capped(const Matrix3& D) const
     const double kphi = sphi > m_opt.max_turn / 3 ? m_opt.max_turn / 3 / sphi : 1.0;
     const Eigen::DiagonalMatrix<double, 3> T(kxy, kxy, kphi);
     return T * D * T;
+}
+
+bool LoopCloser::leftBehind(const SharedPath& path, size_t seen, double sensorTravel) const
+{
+    if (path.empty()) return false;
+    const double minTravel = m_opt.min_travel > 0 ? m_opt.min_travel : sensorTravel;
+    const size_t s = std::min(std::max(seen, path.begin()), path.end() - 1);
+    return path[path.end() - 1].travelled - path[s].travelled >= minTravel;
 }
 
 Matrix3 LoopCloser::driftSince(const SharedPath& path, size_t step, const PoseGaussian& prior,

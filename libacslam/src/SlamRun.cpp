@@ -696,6 +696,12 @@ std::string metricsJson(const SlamResult& r)
         {"max_particles", std::to_string(r.max_particles)},
         {"filter_cpu_s", num(r.filter_cpu_s)},
         {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
+        {"max_step_cpu_s",
+         num(r.steps.empty() ? kNaN
+                             : std::max_element(r.steps.begin(), r.steps.end(),
+                                                [](const StepRecord& a, const StepRecord& b)
+                                                { return a.cpu_s < b.cpu_s; })
+                                   ->cpu_s)},
         {"mean_nees", num(r.mean_nees)},
         {"landmark_rmse_m", num(r.landmark_rmse_m)},
         {"landmarks_matched", std::to_string(r.landmarks_matched)},

@@ -78,7 +78,7 @@ enum class Preset
 {
     None,  //!< acslam's defaults
     /** ACSLAM as the paper describes it (and as acslam ran it before the accuracy work):
-     * resampling_schedule = EveryStep, resampling_selection = Tournament. */
+     * resampling_schedule = EveryStep, resampling_selection = Tournament, no loop closure. */
     Paper,
     /** The best adaptive configuration measured (issue 13, the same on every dataset): the
      * ESS rule within 10..20, resampling when ESS < BETA M, in proportion to the weights. */
@@ -497,6 +497,12 @@ private:
      * landmarks from its prior `pose` (this step's prediction) and applies what it finds
      * (moves `pose`; CorrectMap: relaxes p's path and map). Returns the log weight factor. */
     double closeLoop(FastSlamParticle& p, PoseGaussian& pose, Scratch& scratch) const;
+    LoopCloser loopCloser() const;
+    /** The closure check of p at its prior `pose` (nothing if p started no landmark lately). */
+    ClosureOutcome detectClosure(const FastSlamParticle& p, const PoseGaussian& pose) const;
+    /** Sets m_closureScreen: whether the heaviest particle, at its odometry prediction, closes
+     * a loop this step (only then do the particles look for their own closures). */
+    void screenClosures(const MotionModel& motion);
     /** Loop closure on: records this step into p's path, the pose `mapped` it mapped from and
      * the motion noise `noise` (world frame) that the step added. */
     void recordStep(FastSlamParticle& p, const TPose2D& mapped, const Matrix3& noise,
@@ -519,6 +525,7 @@ private:
     double m_powFactor = 1;  //!< [PF_options] powFactor of the current step
     std::vector<ClosureObservation> m_closureWindow;
     ClosureStats m_closuresLastStep, m_closures;
+    bool m_closureScreen = false;  //!< screenClosures(): this step's particles look for closures
     /** With known associations every particle creates landmarks in the same order, so one
      * ID -> index table serves them all. */
     std::unordered_map<int32_t, size_t> m_idToIndex;

@@ -43,8 +43,9 @@ enum class Relaxation
 /** Loop-closure settings ([FastSLAM] keys loop_closure and closure_*). */
 struct LoopClosureOptions
 {
-    LoopClosureMode mode = LoopClosureMode::None;
-    /** Pairings of one joint match needed to close a loop. */
+    LoopClosureMode mode = LoopClosureMode::CorrectMap;
+    /** Pairings of one joint match needed to close a loop (unknown IDs; with known IDs one
+     * old landmark is enough). */
     unsigned min_pairs = 3;
     /** Steps of measurements matched jointly (1: this step's scan), each from its path pose. */
     unsigned window = 1;
@@ -121,6 +122,7 @@ struct ClosureOutcome
     size_t anchor = 0;
     std::vector<std::pair<uint32_t, uint32_t>> pairs;  //!< (window observation, landmark)
     size_t nodes = 0;                                  //!< joint-search nodes
+    bool complete = true;  //!< the joint search ended within its node budget
     /** The number of matches as large as this one that chance alone would give. */
     double chance = 0;
     size_t moved = 0;  //!< landmarks moved by the relaxation
@@ -159,6 +161,10 @@ public:
      * `out.merged` those that coincide with older ones (after merging them into those). */
     void apply(ClosureOutcome& out, SharedLandmarkMap& map, SharedPath& path, size_t step,
                PoseGaussian& prior, bool knownIds) const;
+
+    /** Whether the robot has driven min_travel (`sensorTravel` if that option is 0) since the
+     * step `seen` along `path`: a landmark last seen then may be old. */
+    bool leftBehind(const SharedPath& path, size_t seen, double sensorTravel) const;
 
     const LoopClosureOptions& options() const { return m_opt; }
 
