@@ -5,13 +5,13 @@
 # above every table. Sections that run on the real data import it first when it is missing
 # (bash scripts/import-datasets.sh, from ../shared/datasets).
 # Usage: bash scripts/readme-tables.sh [--quick | SECTION...]
-#   no argument: every section (the long ones are datasets, maps, cpu and bench);
+#   no argument: every section (the long ones are datasets, maps, closure, cpu and bench);
 #   --quick: kf-slam and compare-kf-slam, the tables on MRPT's kf-slam_demo (no imports).
 # Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
-#           datasets ids phases mrclam-gaps soak bench maps cpu calibration
+#           datasets ids phases mrclam-gaps soak bench maps closure cpu calibration
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ALL="kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter datasets ids phases mrclam-gaps soak bench maps cpu calibration"
+ALL="kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter datasets ids phases mrclam-gaps soak bench maps closure cpu calibration"
 NODATA="kf-slam compare-paper compare-kf-slam clutter phases soak calibration"  # no import needed
 [ "${1:-}" = --quick ] && set -- kf-slam compare-kf-slam
 for s in "$@"; do
@@ -106,6 +106,26 @@ if run maps; then
     -s "FastSLAM.use_landmark_ids true" -s "FastSLAM.carry_pose_covariance true" $IDS
   compare maps-clutter ini/maps-clutter-compare.ini
   table maps-soak "$CLI" soak --ini ini/soak.ini --steps 200000 --report-every 20000
+fi
+if run closure; then
+  # Loop closure (issue 18): without it, each prototype, and the shipped CorrectMap, on every
+  # dataset; the chance test's part; with IDs; the soak.
+  ALL="$SIM ini/ACSLAM-kf-slam-demo.ini $MRCLAM ini/victoria-park.ini"
+  IDS="$SIM ini/ACSLAM-kf-slam-demo.ini $MRCLAM"
+  table closure-none bash scripts/seed-table.sh -t closure-none -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.loop_closure None" $ALL
+  table closure-relocate bash scripts/seed-table.sh -t closure-relocate -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.loop_closure Relocate" $ALL
+  table closure-default bash scripts/seed-table.sh -t closure-default -a "FastSLAM2 ACSLAM" $ALL
+  table closure-split bash scripts/seed-table.sh -t closure-split -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.closure_relax Split" $ALL
+  table closure-nochance bash scripts/seed-table.sh -t closure-nochance -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.closure_max_chance 1e300" ini/long-loop.ini $MRCLAM ini/victoria-park.ini
+  table closure-ids-none bash scripts/seed-table.sh -t closure-ids-none -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.use_landmark_ids true" -s "FastSLAM.loop_closure None" $IDS
+  table closure-ids bash scripts/seed-table.sh -t closure-ids -a "FastSLAM2 ACSLAM" \
+    -s "FastSLAM.use_landmark_ids true" $IDS
+  table closure-soak "$CLI" soak --ini ini/soak.ini --steps 200000 --report-every 20000
 fi
 if run cpu; then
   # Accuracy against CPU (issue 13): FastSLAM 2.0 at 5..100 particles, the presets, KLD.

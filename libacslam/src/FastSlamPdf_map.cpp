@@ -41,7 +41,6 @@ size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<Senso
 {
     std::sort(scratch.seen.begin(), scratch.seen.end());
     scratch.pruned.clear();
-    const bool closureOn = options.closure.mode != LoopClosureMode::None;
     for (const SensorView& v : views)
     {
         if (!(v.maxRange > 0)) continue;  // no range limit: no evidence of absence
@@ -71,9 +70,6 @@ size_t FastSlamPdf::updateExistence(FastSlamParticle& p, const std::vector<Senso
                 std::binary_search(scratch.seen.begin(), scratch.seen.end(), i))
                 continue;
             const Landmark& lm = p.landmarks[i];
-            // Loop closure: one the robot left and came back to may be where the drifted pose
-            // does not look; its absence is no evidence until a closure says where it is.
-            if (closureOn && loopCloser().leftBehind(p.path, lm.seen, 2 * v.maxRange)) continue;
             const double dx = lm.mean[0] - s.x, dy = lm.mean[1] - s.y;
             const double r = std::hypot(dx, dy);
             const double spread = eigenvalueBound(lm.cov);
