@@ -51,7 +51,7 @@ struct LoopClosureOptions
     unsigned window = 1;
     /** Old landmarks are looked for within this distance of where the window's measurements
      * could be [m]: the largest correction a closure can make. */
-    double max_jump = 10;
+    double max_jump = 15;
     /** The largest heading correction a closure can make [rad]; INI key in degrees. With
      * max_jump, caps the drift the path allows at a third of each. */
     double max_turn = 10 * M_PI / 180;
