@@ -110,8 +110,15 @@ fi
 if run closure; then
   # Loop closure (issue 18): without it, each prototype, and the shipped CorrectMap, on every
   # dataset; the chance test's part; with IDs; the soak.
-  ALL="$SIM ini/ACSLAM-kf-slam-demo.ini $MRCLAM ini/victoria-park.ini"
-  IDS="$SIM ini/ACSLAM-kf-slam-demo.ini $MRCLAM"
+  ALL="$SIM $MRCLAM ini/victoria-park.ini"
+  IDS="$SIM $MRCLAM"
+  for v in None Relocate CorrectMap; do
+    table closure-kf-$v bash scripts/seed-table.sh -n 10 -d 4 -t closure-kf-$v -a "FastSLAM2 ACSLAM" \
+      -s "FastSLAM.loop_closure $v" ini/ACSLAM-kf-slam-demo.ini
+    table closure-kf-ids-$v bash scripts/seed-table.sh -n 10 -d 4 -t closure-kf-ids-$v \
+      -a "FastSLAM2 ACSLAM" -s "FastSLAM.use_landmark_ids true" -s "FastSLAM.loop_closure $v" \
+      ini/ACSLAM-kf-slam-demo.ini
+  done
   table closure-none bash scripts/seed-table.sh -t closure-none -a "FastSLAM2 ACSLAM" \
     -s "FastSLAM.loop_closure None" $ALL
   table closure-relocate bash scripts/seed-table.sh -t closure-relocate -a "FastSLAM2 ACSLAM" \

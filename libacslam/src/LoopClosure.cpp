@@ -62,9 +62,9 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
                                   const std::function<int(int32_t)>* indexOfId) const
 {
     ClosureOutcome out;
-    // Known IDs pair each measurement with its own landmark: one is a closure, and chance
-    // plays no part.
-    const size_t minPairs = indexOfId ? 1 : m_opt.min_pairs;
+    // Known IDs pair each measurement with its own landmark (chance plays no part), but one
+    // pairing would leave the correction to the drift prior: as many as unknown IDs need.
+    const size_t minPairs = m_opt.min_pairs;
     if (m_opt.mode == LoopClosureMode::None || path.empty() || path.end() != step ||
         window.size() < minPairs || map.empty())
         return out;

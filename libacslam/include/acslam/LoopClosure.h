@@ -44,8 +44,8 @@ enum class Relaxation
 struct LoopClosureOptions
 {
     LoopClosureMode mode = LoopClosureMode::CorrectMap;
-    /** Pairings of one joint match needed to close a loop (unknown IDs; with known IDs one
-     * old landmark is enough). */
+    /** Pairings of one joint match needed to close a loop (with known IDs too: one pairing
+     * leaves most of the correction to the drift prior). */
     unsigned min_pairs = 3;
     /** Steps of measurements matched jointly (1: this step's scan), each from its path pose. */
     unsigned window = 1;
