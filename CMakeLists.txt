@@ -39,6 +39,8 @@ endif()
 
 find_package(mrpt-slam 2.5 REQUIRED)   # pulls bayes, obs, maps, poses, random, config
 find_package(mrpt-opengl 2.5 REQUIRED)  # RunMap.h: the .3Dscene of a run
+find_package(mrpt-gui 2.5 REQUIRED)     # LiveView.cpp: the window of run --live
+find_package(X11 REQUIRED)              # LiveView.cpp: is there a display (XOpenDisplay)
 find_package(mrpt-tclap 2.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp only

@@ -24,6 +24,7 @@ add_library(acslam
   src/Soak.cpp
   src/Figures.cpp
   src/RunMap.cpp
+  src/LiveView.cpp
   src/ProgressLine.cpp
   src/Interrupt.cpp
   src/SlamApp.cpp
@@ -33,7 +34,8 @@ add_library(acslam::acslam ALIAS acslam)
 # CRenderizableShaderTriangles) sits at an offset that is not a multiple of the 32 bytes its
 # virtual base CRenderizable needs, which is legal, but GCC checks the base's full alignment.
 if(ACSLAM_SANITIZE OR ACSLAM_FUZZ)
-  set_source_files_properties(src/RunMap.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+  set_source_files_properties(src/RunMap.cpp src/LiveView.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
 endif()
 target_compile_features(acslam PUBLIC cxx_std_17)
 target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
@@ -41,6 +43,8 @@ target_include_directories(acslam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(acslam PUBLIC mrpt::slam mrpt::opengl mrpt::tclap Eigen3::Eigen)
+# The live view's window (LiveView.cpp) stays out of the public headers too.
+target_link_libraries(acslam PRIVATE mrpt::gui X11::X11)
 # OpenCV draws the figures (Figures.cpp) and stays out of the public headers.
 target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -43,6 +43,16 @@ if(TARGET acslam-cli)
   # SIGINT / SIGTERM keep a run's outputs; an interrupted compare resumes to the same tables.
   add_test(NAME interrupt_and_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_resume.sh $<TARGET_FILE:acslam-cli>)
+  # run --live: one-line error without a display; under Xvfb the window shows the scene
+  # (screenshot checked by image_colours) and closing it stops the run (packages xvfb,
+  # x11-apps, netpbm). Skipped (77) where Xvfb cannot start.
+  add_executable(acslam_image_colours image_colours.cpp)
+  target_link_libraries(acslam_image_colours PRIVATE ${OpenCV_LIBS})
+  target_include_directories(acslam_image_colours SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  add_test(NAME live_view
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_view.sh $<TARGET_FILE:acslam-cli>
+                   $<TARGET_FILE:acslam_image_colours> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(live_view PROPERTIES SKIP_RETURN_CODE 77)
   # compare as shards under GNU parallel (Debian package parallel), merged = the whole run.
   add_test(NAME compare_shards_under_gnu_parallel
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_shards.sh $<TARGET_FILE:acslam-cli>)

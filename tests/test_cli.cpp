@@ -7,7 +7,10 @@
 #include <acslam/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
+#include <mrpt/system/filesystem.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -105,4 +108,42 @@ TEST_CASE("acslam-cli run: missing and corrupt files are one-line errors naming 
         CHECK(contains(err, "acslam-cli: error: " + message));
         CHECK(std::count(err.begin(), err.end(), '\n') == 1);
     }
+}
+
+TEST_CASE("acslam-cli run --live: no display, bad counts and MRPT's methods are one-line errors",
+          "[cli][live]")
+{
+    requireDemoDataset();
+    const std::string dir = tempDir("cli_live");
+    // Each test case runs in a process of its own (catch_discover_tests): DISPLAY can go.
+    unsetenv("DISPLAY");
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--live"}, "--live: no display: DISPLAY is not set"},
+        {{"--live", "--live-every", "5"}, "--live: no display: DISPLAY is not set"},
+        {{"--live-every", "5"}, "--live-every: needs --live"},
+        {{"--live", "--live-every", "0"}, "--live-every 0: not a positive integer"},
+        {{"--live", "--live-every", "x"}, "--live-every x: not a positive integer"},
+        {{"--live", "--algorithm", "MRPT_EKF"},
+         "--live: draws acslam's filters (FastSLAM1, FastSLAM2, CESLAM, ACSLAM), not MRPT_EKF"},
+    };
+    for (const auto& [args, message] : cases)
+    {
+        INFO(message);
+        std::vector<std::string> a{"run", "--rawlog", kDemoRawlog, "--out", dir + "/out"};
+        a.insert(a.end(), args.begin(), args.end());
+        std::string out, err;
+        CHECK(cli(a, out, err) == 1);
+        CHECK(contains(err, "acslam-cli: error: " + message));
+        CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+        CHECK(!mrpt::system::directoryExists(dir + "/out"));  // checked before the run
+    }
+    setenv("DISPLAY", ":64999", 1);  // no X server there
+    std::string out, err;
+    CHECK(cli({"run", "--rawlog", kDemoRawlog, "--out", dir + "/out", "--live"}, out, err) == 1);
+    CHECK(contains(err, "acslam-cli: error: --live: cannot open display ':64999'"));
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+    setenv("DISPLAY", ":64999", 1);
+    setenv("ACSLAM_LIVE_HOLD_S", "soon", 1);
+    CHECK(cli({"run", "--rawlog", kDemoRawlog, "--out", dir + "/out", "--live"}, out, err) == 1);
+    CHECK(contains(err, "acslam-cli: error: ACSLAM_LIVE_HOLD_S=soon: not a number of seconds"));
 }

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -257,6 +258,172 @@ TEST_CASE("map figure: no truth, no particles, no landmarks, non-finite points s
     CHECK(readPng(dir + "/huge.png").cols == 900);
 }
 
+TEST_CASE("map figure: the frame is the run and its map, true landmarks beyond it counted",
+          "[figures]")
+{
+    // A 10 m run in a 1 km world of true landmarks.
+    MapFigure f;
+    f.title = "a small run in a large world";
+    for (int i = 0; i <= 20; i++)
+    {
+        f.truePath.push_back({0.5 * i, 0.1 * i, 0.0});
+        f.estimatedPath.push_back({0.5 * i, 0.1 * i + 0.2, 0.0});
+    }
+    f.robot = f.truePath.back();
+    size_t far = 0;
+    for (int i = -5; i <= 5; i++)
+        for (int j = -5; j <= 5; j++)
+        {
+            f.trueLandmarks.emplace_back(100.0 * i, 100.0 * j);
+            far += i != 0 || j != 0;
+        }
+    for (int k = 0; k < 5; k++)
+    {
+        f.trueLandmarks.emplace_back(2.0 * k, 3.0);  // near the path, seen
+        Landmark lm;
+        lm.mean = Vector2(2.0 * k + 0.1, 3.0);
+        lm.cov = Matrix2::Identity() * 0.01;
+        f.estimatedLandmarks.push_back(lm);
+    }
+    f.sensorRays.emplace_back(500.0, 500.0);  // a long ray does not widen the frame either
+    const MapFrame b = mapFrame(f);
+    CHECK(b.minX < -0.3);  // the path and the map, with a margin
+    CHECK(b.maxX > 10.3);
+    CHECK(b.maxY > 3.3);
+    CHECK(b.maxX - b.minX < 13);
+    CHECK(b.maxY - b.minY < 13);
+    const MapView v = mapView(f);
+    CHECK(v.mapWidthPx / v.pxPerMetre < 15);  // not a speck in a 1 km frame
+    CHECK(v.trueLandmarksOutside == far);     // the origin's landmark and the five seen are in
+    const std::string png = tempDir("fig_map_frame") + "/map.png";
+    drawMapFigure(f, png);
+    const cv::Mat img = readPng(png);
+    for (const auto& p : f.estimatedPath)
+    {
+        const Vector2 q = v.toPixel(p.x, p.y);
+        CHECK(q.x() > v.left);
+        CHECK(q.x() < v.left + v.mapWidthPx);
+    }
+    // The corner note, in the true landmarks' ring colour, in the map's lower left corner.
+    const cv::Rect corner(v.left, v.top + v.mapHeightPx - v.mapHeightPx / 6, v.mapWidthPx / 2,
+                          v.mapHeightPx / 6);
+    CHECK(countInk(img(corner), colours::kTrueLandmarkRing) > 100);
+
+    // Everything in the frame: no note.
+    MapFigure inside = f;
+    inside.trueLandmarks.resize(0);
+    for (const auto& lm : f.estimatedLandmarks) inside.trueLandmarks.push_back(lm.mean);
+    CHECK(mapView(inside).trueLandmarksOutside == 0);
+    drawMapFigure(inside, png);
+    CHECK(countInk(readPng(png)(corner), colours::kTrueLandmarkRing) < 60);  // the rings only
+}
+
+TEST_CASE("log axis: ticks and labels are the quantities, 1-2-5 within few decades", "[figures]")
+{
+    const auto labels = [](double lo, double hi)
+    {
+        const AxisTicks t = logAxisTicks(lo, hi);
+        REQUIRE(t.at.size() == t.labels.size());
+        CHECK(t.lo < lo);
+        CHECK(t.hi > hi);
+        for (size_t i = 0; i < t.at.size(); i++)
+        {
+            INFO(t.labels[i]);
+            CHECK(t.at[i] >= t.lo);
+            CHECK(t.at[i] <= t.hi);
+            CHECK(std::stod(t.labels[i]) == Approx(t.at[i]).epsilon(1e-9));  // the value itself
+        }
+        return t.labels;
+    };
+    // fig_accuracy_cpu: filter CPU from 4 ms to 30 s.
+    CHECK(labels(0.004, 30) == std::vector<std::string>{"0.01", "0.1", "1", "10"});
+    CHECK(labels(0.02, 0.3) == std::vector<std::string>{"0.02", "0.05", "0.1", "0.2"});
+    CHECK(labels(3, 600) == std::vector<std::string>{"5", "10", "20", "50", "100", "200", "500"});
+    CHECK(labels(0.3, 4000) == std::vector<std::string>{"1", "10", "100", "1000"});
+    CHECK(labels(1.2, 1.3).size() >= 2);       // within a factor 1.1: linear ticks
+    const AxisTicks one = logAxisTicks(5, 5);  // a single value: a factor 2 around it
+    CHECK(one.lo == Approx(2.5));
+    CHECK(one.hi == Approx(10));
+    const std::vector<std::string> wide = labels(1e-6, 1e6);  // many decades: every n-th
+    CHECK(wide.size() <= 7);
+    CHECK(wide.size() >= 4);
+    CHECK(std::find(wide.begin(), wide.end(), "1") != wide.end());
+    CHECK_THROWS_AS(logAxisTicks(0, 1), std::invalid_argument);
+    CHECK_THROWS_AS(logAxisTicks(2, 1), std::invalid_argument);
+
+    // Drawn: points at 0.01 .. 10 s spread over the width; x <= 0 is a gap, not an error.
+    Series s;
+    s.label = "FastSLAM2@N, N at the points";
+    s.x = {0.01, 0.1, 1, 10, 0};
+    s.mean = {1.0, 0.8, 0.6, 0.5, 0.4};
+    s.low = {0.9, 0.7, 0.5, 0.4, 0.3};
+    s.high = {1.1, 0.9, 0.7, 0.6, 0.5};
+    s.pointLabels = {"5", "10", "20", "50", "100"};
+    Series point;
+    point.label = "ACSLAM";
+    point.x = {0.3};
+    point.mean = {0.7};
+    point.low = {0.6};
+    point.high = {0.8};
+    const std::string png = tempDir("fig_log") + "/log.png";
+    drawLinePlot("t", "filter CPU [s]", "RMSE [m]", {s, point}, png, 900, 500, AxisScale::Log);
+    const cv::Mat img = readPng(png);
+    CHECK(countColour(img, seriesColour(0)) > 300);
+    CHECK(countColour(img, seriesColour(1)) > 40);  // the marker and its error bar
+    s.pointLabels = {"5"};
+    CHECK_THROWS_AS(drawLinePlot("t", "x", "y", {s}, png), std::invalid_argument);
+}
+
+TEST_CASE("line plot: curves and bands stay inside the plot frame", "[figures]")
+{
+    // A curve along the bottom (0, where the y axis starts) and through both ends of the x
+    // range, with a band: nothing of it may cross the frame.
+    Series s;  // no label: no legend swatch in the series' colour
+    for (int i = 0; i <= 100; i++)
+    {
+        s.mean.push_back(i < 50 ? 0.0 : 0.1 * (i - 50));
+        s.low.push_back(std::max(0.0, s.mean.back() - 1));
+        s.high.push_back(s.mean.back() + 1);
+    }
+    const std::string png = tempDir("fig_clip") + "/clip.png";
+    drawLinePlot("clipped", "step", "error [m]", {s}, png);
+    const cv::Mat img = readPng(png);
+    // The frame: the longest rows and columns of its colour (150, 150, 150).
+    const cv::Vec3b frame(150, 150, 150);
+    std::vector<int> rows, cols;
+    for (int r = 0; r < img.rows; r++)
+    {
+        int n = 0;
+        for (int k = 0; k < img.cols; k++) n += img.at<cv::Vec3b>(r, k) == frame;
+        if (n > img.cols / 2) rows.push_back(r);
+    }
+    for (int k = 0; k < img.cols; k++)
+    {
+        int n = 0;
+        for (int r = 0; r < img.rows; r++) n += img.at<cv::Vec3b>(r, k) == frame;
+        if (n > img.rows / 2) cols.push_back(k);
+    }
+    REQUIRE(rows.size() >= 2);
+    REQUIRE(cols.size() >= 2);
+    const int top = rows.front(), bottom = rows.back(), left = cols.front(), right = cols.back();
+    size_t inside = 0, outside = 0;
+    for (int r = 0; r < img.rows; r++)
+        for (int k = 0; k < img.cols; k++)
+        {
+            const cv::Vec3b v = img.at<cv::Vec3b>(r, k);
+            // The curve's colour, or the band's tint of it (alpha 0.2 on white), +-2 levels.
+            const cv::Vec3b c = bgr(seriesColour(0));
+            bool ink = v == c;
+            const cv::Vec3d tinted(255 - 0.2 * (255 - c[0]), 255 - 0.2 * (255 - c[1]),
+                                   255 - 0.2 * (255 - c[2]));
+            ink = ink || cv::norm(cv::Vec3d(v[0], v[1], v[2]) - tinted) < 3;
+            if (!ink) continue;
+            (r > top && r < bottom && k > left && k < right ? inside : outside)++;
+        }
+    CHECK(inside > 1000);
+    CHECK(outside == 0);
+}
+
 TEST_CASE("line plot: requested size, every series colour, bands and legend", "[figures]")
 {
     const std::string dir = tempDir("fig_plot");
@@ -291,6 +458,29 @@ TEST_CASE("line plot: requested size, every series colour, bands and legend", "[
         palette.insert(uint32_t(seriesColour(k).r) << 16 | seriesColour(k).g << 8 |
                        seriesColour(k).b);
     CHECK(palette.size() == 8);
+    for (size_t k = 8; k < kSeriesColours; k++)
+        palette.insert(uint32_t(seriesColour(k).r) << 16 | seriesColour(k).g << 8 |
+                       seriesColour(k).b);
+    CHECK(palette.size() == kSeriesColours);  // then they repeat, dashed
+    CHECK(seriesColour(kSeriesColours).r == seriesColour(0).r);
+
+    // Twelve series: the eleventh and twelfth repeat the first two colours, dashed (fewer
+    // pixels of the colour than a solid line of the same data).
+    std::vector<Series> twelve;
+    for (int k = 0; k < 12; k++)
+    {
+        Series t;
+        t.label = "method " + std::to_string(k);
+        for (int i = 0; i <= 100; i++) t.mean.push_back(k + 0.01 * i);
+        twelve.push_back(t);
+    }
+    drawLinePlot("twelve", "step", "error [m]", twelve, dir + "/twelve.png");
+    std::vector<Series> ten(twelve.begin(), twelve.begin() + 10);
+    drawLinePlot("ten", "step", "error [m]", ten, dir + "/ten.png");
+    const size_t solid = countColour(readPng(dir + "/ten.png"), seriesColour(0));
+    const size_t both = countColour(readPng(dir + "/twelve.png"), seriesColour(0));
+    CHECK(both > solid * 1.2);  // the dashed one adds pixels of that colour
+    CHECK(both < solid * 1.9);  // but fewer than a second solid line would
 
     drawLinePlot("small", "x", "y", series, dir + "/small.png", 640, 360);
     const cv::Mat small = readPng(dir + "/small.png");

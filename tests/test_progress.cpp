@@ -80,3 +80,46 @@ TEST_CASE("a run its observer stops: the steps done, evaluated, complete = false
     CHECK(!e.complete);
     CHECK(e.steps.size() == 10);
 }
+
+TEST_CASE("a StepViewer sees every step with the filter and the records, and can stop the run",
+          "[progress][live]")
+{
+    requireDemoDataset();
+    const SlamConfig cfg = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(
+        "[SLAM_App]\nrawlog=" + kDemoRawlog + "\nground_truth=" + kDemoGroundTruth + "\n"));
+    const RunInputs in = loadRunInputs(cfg);
+    size_t views = 0, observed = 0;
+    const SlamResult r = runSlam(
+        cfg, in, [&](size_t, size_t) { return ++observed > 0; },
+        [&](const StepView& v)
+        {
+            views++;
+            CHECK(v.done == views);
+            CHECK(v.total == 250);
+            REQUIRE(v.records);
+            CHECK(v.records->size() == v.done);
+            REQUIRE(v.pdf);
+            CHECK(v.pdf->particlesCount() == v.records->back().particles);
+            CHECK(v.pdf->bestParticle().landmarks.size() == v.records->back().landmarks);
+            return v.done < 30;
+        });
+    CHECK(views == 30);
+    CHECK(observed == 30);  // the StepObserver first, then the viewer, each step
+    CHECK(!r.complete);
+    CHECK(r.steps.size() == 30);
+
+    // A viewer that never stops: the same run as without one.
+    const SlamResult whole = runSlam(cfg, in, {}, [](const StepView&) { return true; });
+    const SlamResult plain = runSlam(cfg, in);
+    CHECK(whole.complete);
+    CHECK(whole.steps.back().pose.x == plain.steps.back().pose.x);
+    CHECK(whole.landmarks.size() == plain.landmarks.size());
+
+    // MRPT's methods have no state to show: the viewer is not called.
+    SlamConfig ekf = cfg;
+    ekf.run.method = Method::MRPT_EKF;
+    size_t ekfViews = 0;
+    const SlamResult e = runSlam(ekf, in, {}, [&](const StepView&) { return ++ekfViews > 0; });
+    CHECK(e.complete);
+    CHECK(ekfViews == 0);
+}

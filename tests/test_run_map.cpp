@@ -114,3 +114,72 @@ TEST_CASE("run map: map.png and a map.3Dscene that MRPT reads back, object by ob
           std::multiset<std::string>{so::kGround, so::kSensorRays, so::kEstimatedPath,
                                      so::kEstimatedLandmarks, so::kParticles, so::kRobot});
 }
+
+TEST_CASE("run map: the live figure of the last step is the run's figure", "[map][live]")
+{
+    requireDemoDataset();
+    const SlamConfig cfg = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(
+        "[SLAM_App]\nrawlog=" + kDemoRawlog + "\nground_truth=" + kDemoGroundTruth +
+        "\nground_truth_landmarks=" + std::string(ACSLAM_MRPT_DATASETS) +
+        "/kf-slam_demo_ground_truth.txt\n"));
+    const RunInputs in = loadRunInputs(cfg);
+    std::vector<MapFigure> live;
+    const SlamResult r = runSlam(cfg, in, {},
+                                 [&](const StepView& v)
+                                 {
+                                     if (v.done == 10 || v.done == v.total)
+                                         live.push_back(mapFigureOf(v, in, "live"));
+                                     return true;
+                                 });
+    REQUIRE(live.size() == 2);
+    const MapFigure end = mapFigureOf(r, in, "live");
+    const MapFigure& last = live.back();
+    const auto same = [](const TPose2D& a, const TPose2D& b)
+    { return a.x == b.x && a.y == b.y && a.phi == b.phi; };
+    REQUIRE(last.estimatedPath.size() == end.estimatedPath.size());
+    for (size_t k = 0; k < end.estimatedPath.size(); k++)
+        CHECK(same(last.estimatedPath[k], end.estimatedPath[k]));
+    REQUIRE(last.truePath.size() == end.truePath.size());
+    for (size_t k = 0; k < end.truePath.size(); k++) CHECK(same(last.truePath[k], end.truePath[k]));
+    REQUIRE(last.particles.size() == end.particles.size());
+    for (size_t k = 0; k < end.particles.size(); k++)
+        CHECK(same(last.particles[k], end.particles[k]));
+    REQUIRE(last.estimatedLandmarks.size() == end.estimatedLandmarks.size());
+    for (size_t k = 0; k < end.estimatedLandmarks.size(); k++)
+        CHECK(last.estimatedLandmarks[k].mean == end.estimatedLandmarks[k].mean);
+    CHECK(last.trueLandmarks.size() == 70);
+    CHECK(last.trueLandmarks == end.trueLandmarks);
+    CHECK(last.sensorRays == end.sensorRays);
+    CHECK(same(last.robot, end.robot));
+
+    // At step 10: ten estimates, the truth so far, that step's rays from the true pose there.
+    const MapFigure& early = live.front();
+    CHECK(early.estimatedPath.size() == 10);
+    CHECK(early.truePath.size() == 10);
+    CHECK(same(early.robot, *r.groundTruth[9]));
+    CHECK(!early.sensorRays.empty());
+    CHECK(early.particles.size() == r.steps[9].particles);
+}
+
+TEST_CASE("run map: steps without truth break the true path", "[map]")
+{
+    requireDemoDataset();
+    const SlamConfig cfg = SlamConfig::fromIni(mrpt::config::CConfigFileMemory(
+        "[SLAM_App]\nrawlog=" + kDemoRawlog + "\nground_truth=" + kDemoGroundTruth + "\n"));
+    RunInputs in = loadRunInputs(cfg);
+    for (size_t k = 100; k < 120; k++) in.truth[k].reset();  // e.g. a GPS outage
+    in.truth.back().reset();
+    const SlamResult r = runSlam(cfg, in);
+    const MapFigure f = mapFigureOf(r, in, "gap");
+    REQUIRE(f.truePath.size() == 249);  // up to the last step with truth
+    for (size_t k = 0; k < f.truePath.size(); k++)
+    {
+        INFO("step " << k);
+        CHECK(std::isfinite(f.truePath[k].x) == (k < 100 || k >= 120));
+    }
+    const auto scene = mapScene(f);
+    const auto path = std::dynamic_pointer_cast<mrpt::opengl::CSetOfLines>(
+        scene->getByName(scene_objects::kTruePath));
+    REQUIRE(path);
+    CHECK(path->size() == 249 - 1 - 21);  // no segment touches the 20 steps without truth
+}

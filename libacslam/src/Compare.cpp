@@ -16,6 +16,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -278,7 +279,21 @@ MapFigure loadMapFigure(const std::string& path)
         const auto sp = line.find(' ');
         const std::string key = line.substr(0, sp);
         const std::string rest = sp == std::string::npos ? "" : line.substr(sp + 1);
-        std::istringstream s(rest);
+        // Numbers as written by operator<< (std::strtod also reads its "nan": gaps in a path).
+        struct Numbers
+        {
+            const char* p;
+            bool ok = true;
+            Numbers& operator>>(double& v)
+            {
+                char* end = nullptr;
+                v = std::strtod(p, &end);
+                ok = ok && end != p;
+                p = end;
+                return *this;
+            }
+            explicit operator bool() const { return ok; }
+        } s{rest.c_str()};
         double a = 0, b = 0, c = 0, d = 0, e = 0;
         if (key == "title")
             f.title = rest;
@@ -724,8 +739,9 @@ std::string fixed(double x, const char* fmt = "%.3f")
 }
 
 /** The accuracy-against-CPU figure's series for one dataset: one curve per algorithm run at
- * several fixed counts (NAME@N, in increasing CPU), one point per other method; at the mean
- * filter CPU (log10) the mean position RMSE, and +-1 std over the seeds as the band. */
+ * several fixed counts (NAME@N, in increasing CPU, each point labelled with its N), one point
+ * per other method; at the mean filter CPU [s] (a log axis) the mean position RMSE, and +-1
+ * std over the seeds as the band. */
 std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::string, Stat>>& byMethod,
                                        const std::vector<std::string>& methods)
 {
@@ -751,20 +767,16 @@ std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::strin
             { return byMethod[a]["filter_cpu_s"].mean() < byMethod[b]["filter_cpu_s"].mean(); });
         Series s;
         s.label = f;
-        if (ms.size() > 1)
-        {
-            s.label += " (N =";
-            for (const auto& m : ms) s.label += " " + m.substr(m.find('@') + 1);
-            s.label += ")";
-        }
+        if (ms.size() > 1) s.label += ", N at the points";
         for (const auto& m : ms)
         {
             auto& st = byMethod[m];
             const double rmse = st["position_rmse_m"].mean(), sd = st["position_rmse_m"].stdev();
-            s.x.push_back(std::log10(st["filter_cpu_s"].mean()));
+            s.x.push_back(st["filter_cpu_s"].mean());
             s.mean.push_back(rmse);
             s.low.push_back(rmse - sd);
             s.high.push_back(rmse + sd);
+            if (ms.size() > 1) s.pointLabels.push_back(m.substr(m.find('@') + 1));
         }
         s.bandLabel = "+-1 std over seeds";
         out.push_back(s);
@@ -972,9 +984,10 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
         drawLinePlot("Localization error per step, " + d, "step", "position error [m]", err,
                      outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png");
         drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
-                     "filter CPU of a run [s], log10 scale", "position RMSE [m]",
+                     "filter CPU of a run [s], log scale", "position RMSE [m]",
                      accuracyAgainstCpu(stats[d], methods),
-                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png");
+                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png", 900, 500,
+                     AxisScale::Log);
         for (const auto& m : methods)
             for (const auto& dir : inputDirs)
             {

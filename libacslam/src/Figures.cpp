@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -419,10 +420,11 @@ void drawLegendSwatch(cv::Mat& img, Symbol sym, int x, int yMid, const MapStyle&
 
 Rgb seriesColour(size_t i)
 {
-    static constexpr Rgb kPalette[] = {{31, 119, 180},  {255, 127, 14},  {44, 160, 44},
-                                       {214, 39, 40},   {148, 103, 189}, {140, 86, 75},
-                                       {227, 119, 194}, {23, 190, 207}};
-    return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
+    // Tableau 10, in the order the first eight always had.
+    static constexpr Rgb kPalette[kSeriesColours] = {
+        {31, 119, 180}, {255, 127, 14},  {44, 160, 44},  {214, 39, 40},   {148, 103, 189},
+        {140, 86, 75},  {227, 119, 194}, {23, 190, 207}, {127, 127, 127}, {188, 189, 34}};
+    return kPalette[i % kSeriesColours];
 }
 
 EllipseAxes ellipse95(const Matrix2& cov)
@@ -439,12 +441,9 @@ EllipseAxes ellipse95(const Matrix2& cov)
     return e;
 }
 
-MapView mapView(const MapFigure& f, int widthPx)
+MapFrame mapFrame(const MapFigure& f)
 {
-    if (widthPx < 200) throw std::invalid_argument("drawMapFigure: width below 200 px");
-    const MapStyle st(widthPx);
-
-    // Bounds of everything drawn.
+    // Bounds of the run and of the estimated map.
     double minX = std::numeric_limits<double>::infinity(), maxX = -minX, minY = minX, maxY = -minX;
     const auto add = [&](double x, double y)
     {
@@ -457,9 +456,7 @@ MapView mapView(const MapFigure& f, int widthPx)
     for (const auto* poses : {&f.truePath, &f.estimatedPath, &f.particles})
         for (const auto& p : *poses) add(p.x, p.y);
     add(f.robot.x, f.robot.y);
-    for (const auto& p : f.trueLandmarks) add(p.x(), p.y());
     for (const auto& lm : f.estimatedLandmarks) add(lm.mean.x(), lm.mean.y());
-    for (const auto& p : f.sensorRays) add(p.x(), p.y());
     if (!(minX <= maxX)) minX = maxX = minY = maxY = 0;
     // Ellipses, unless much larger than the scene (those clip).
     const double cap = 0.25 * std::max({maxX - minX, maxY - minY, 1.0});
@@ -475,8 +472,18 @@ MapView mapView(const MapFigure& f, int widthPx)
     double span = std::max(maxX - minX, maxY - minY);
     if (span < 1e-9) span = 1.0;  // a single point: 1 m around it
     const double margin = 0.06 * span;
-    const double spanX = std::max(maxX - minX, 1e-3 * span) + 2 * margin;
-    const double spanY = std::max(maxY - minY, 1e-3 * span) + 2 * margin;
+    const double halfX = 0.5 * std::max(maxX - minX, 1e-3 * span) + margin;
+    const double halfY = 0.5 * std::max(maxY - minY, 1e-3 * span) + margin;
+    const double cx = 0.5 * (minX + maxX), cy = 0.5 * (minY + maxY);
+    return {cx - halfX, cx + halfX, cy - halfY, cy + halfY};
+}
+
+MapView mapView(const MapFigure& f, int widthPx)
+{
+    if (widthPx < 200) throw std::invalid_argument("drawMapFigure: width below 200 px");
+    const MapStyle st(widthPx);
+    const MapFrame b = mapFrame(f);
+    const double spanX = b.maxX - b.minX, spanY = b.maxY - b.minY;
 
     MapView v;
     v.widthPx = widthPx;
@@ -489,9 +496,16 @@ MapView mapView(const MapFigure& f, int widthPx)
     v.mapHeightPx = std::max(int(std::lround(v.mapWidthPx * aspect)), panel.height);
     v.heightPx = v.top + v.mapHeightPx + st.margin;
     v.pxPerMetre = std::min(v.mapWidthPx / spanX, v.mapHeightPx / spanY);
-    const double cx = 0.5 * (minX + maxX), cy = 0.5 * (minY + maxY);
+    const double cx = 0.5 * (b.minX + b.maxX), cy = 0.5 * (b.minY + b.maxY);
     v.minX = cx - 0.5 * v.mapWidthPx / v.pxPerMetre;
     v.maxY = cy + 0.5 * v.mapHeightPx / v.pxPerMetre;
+    for (const auto& p : f.trueLandmarks)
+    {
+        if (!finite(p.x(), p.y())) continue;
+        const Vector2 q = v.toPixel(p.x(), p.y());
+        v.trueLandmarksOutside += q.x() < v.left || q.x() > v.left + v.mapWidthPx ||
+                                  q.y() < v.top || q.y() > v.top + v.mapHeightPx;
+    }
     return v;
 }
 
@@ -543,6 +557,22 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
         for (const auto& p : f.particles)
             if (finite(p.x, p.y)) drawSymbol(map, Symbol::Particle, px(p.x, p.y), st);
     }
+    if (v.trueLandmarksOutside > 0)  // a note in the lower left corner of the map, on white
+    {
+        const std::string text = std::to_string(v.trueLandmarksOutside) + " of " +
+                                 std::to_string(f.trueLandmarks.size()) +
+                                 " true landmarks outside the frame";
+        int base = 0;
+        const cv::Size ts = st.text.size(text, &base);
+        const int pad = int(std::lround(st.px(5)));
+        const cv::Rect box(area.x + 1, area.y + area.height - ts.height - base - 2 * pad - 1,
+                           std::min(ts.width + 2 * pad, area.width - 2),
+                           ts.height + base + 2 * pad);
+        cv::rectangle(img, box, kWhite, cv::FILLED);
+        cv::rectangle(img, box, kFrame, 1);
+        st.text.put(img, st.text.fit(text, box.width - 2 * pad), box.x + pad,
+                    box.y + pad + ts.height, bgr(colours::kTrueLandmarkRing));
+    }
     cv::rectangle(img, area, kFrame, 1);
 
     // Right of the map: legend, scale bar, note.
@@ -590,9 +620,103 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
 // Line plots
 // ------------------------------------------------------------------------------------------
 
+AxisTicks logAxisTicks(double lo, double hi, int target)
+{
+    if (!(lo > 0) || !(hi >= lo) || !std::isfinite(hi))
+        throw std::invalid_argument("logAxisTicks: needs 0 < lo <= hi");
+    double a = std::log10(lo), b = std::log10(hi);
+    if (b - a < 1e-9)
+        a -= std::log10(2.0), b += std::log10(2.0);
+    else
+    {
+        const double pad = 0.05 * (b - a);
+        a -= pad, b += pad;
+    }
+    AxisTicks t;
+    t.lo = std::pow(10.0, a);
+    t.hi = std::pow(10.0, b);
+    const auto inRange = [&](double v) { return v >= t.lo * (1 - 1e-9) && v <= t.hi * (1 + 1e-9); };
+    const int k0 = int(std::floor(a)), k1 = int(std::ceil(b));
+    const auto ticks = [&](std::initializer_list<int> mantissas)
+    {
+        std::vector<double> v;
+        for (int k = k0; k <= k1; k++)
+            for (int q : mantissas)
+                if (inRange(q * std::pow(10.0, k))) v.push_back(q * std::pow(10.0, k));
+        return v;
+    };
+    const size_t most = size_t(std::max(2, target));
+    t.at = ticks({1});  // decades; every n-th when there are many
+    if (t.at.size() > most)
+    {
+        const int n = int((t.at.size() + most - 1) / most);
+        std::vector<double> kept;
+        for (double v : t.at)
+            if (int(std::lround(std::log10(v))) % n == 0) kept.push_back(v);
+        t.at = kept;
+    }
+    // Within few decades, 1, 2, 5 x 10^k (then 1, 2, 3, 5, then every integer multiple).
+    for (const auto& finer :
+         {ticks({1, 2, 5}), ticks({1, 2, 3, 5}), ticks({1, 2, 3, 4, 5, 6, 7, 8, 9})})
+        if (t.at.size() < 3 && finer.size() > t.at.size()) t.at = finer;
+    if (t.at.size() < 3)  // within a factor 1.3 or so: the linear ticks of the range
+    {
+        const Axis lin = makeAxis(t.lo, t.hi, target, false);
+        t.at.clear();
+        t.labels.clear();
+        for (size_t i = 0; i < lin.ticks.size(); i++)
+            if (lin.ticks[i] > 0) t.at.push_back(lin.ticks[i]), t.labels.push_back(lin.labels[i]);
+        return t;
+    }
+    for (double v : t.at)
+    {
+        char buf[32];
+        std::snprintf(buf, sizeof(buf), "%g", v);
+        t.labels.push_back(buf);
+    }
+    return t;
+}
+
+namespace
+{
+/** Draws `pts` (drawing coordinates) as a polyline of width t: solid (dash 0), dashed (1) or
+ * dotted (2), the pattern carried along the whole line. */
+void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c, int t,
+                        int dash, double sc)
+{
+    if (dash == 0 || pts.size() < 2)
+    {
+        drawPolyline(img, pts, c, t);
+        return;
+    }
+    const double on = (dash == 1 ? 9 : 2) * sc * kSub, off = (dash == 1 ? 5 : 4) * sc * kSub;
+    double phase = 0;  // position in the pattern [drawing units]
+    for (size_t i = 1; i < pts.size(); i++)
+    {
+        const cv::Point2d a(pts[i - 1]), b(pts[i]);
+        const double len = cv::norm(b - a);
+        double s = 0;
+        while (s < len)
+        {
+            const bool drawing = phase < on;
+            const double step = std::min(len - s, drawing ? on - phase : on + off - phase);
+            if (drawing)
+            {
+                const cv::Point2d p = a + (b - a) * (s / len), q = a + (b - a) * ((s + step) / len);
+                cv::line(img, cv::Point(int(p.x), int(p.y)), cv::Point(int(q.x), int(q.y)), c, t,
+                         cv::LINE_AA, kShift);
+            }
+            s += step;
+            phase += step;
+            if (phase >= on + off - 1e-9) phase = 0;
+        }
+    }
+}
+}  // namespace
+
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
                   const std::vector<Series>& series, const std::string& pngPath, int widthPx,
-                  int heightPx)
+                  int heightPx, AxisScale xScale)
 {
     if (widthPx < 200 || heightPx < 150)
         throw std::invalid_argument("drawLinePlot: image below 200 x 150 px");
@@ -603,8 +727,17 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         if (!s.x.empty() && s.x.size() != s.mean.size()) bad("x and mean differ in size");
         if (s.low.size() != s.high.size()) bad("low and high differ in size");
         if (!s.low.empty() && s.low.size() != s.mean.size()) bad("band and mean differ in size");
+        if (!s.pointLabels.empty() && s.pointLabels.size() != s.mean.size())
+            bad("pointLabels and mean differ in size");
     }
-    const auto xOf = [](const Series& s, size_t i) { return s.x.empty() ? double(i) : s.x[i]; };
+    const bool logX = xScale == AxisScale::Log;
+    // x as plotted: the value, or its log10 (NaN where not positive).
+    const auto xOf = [&](const Series& s, size_t i)
+    {
+        const double x = s.x.empty() ? double(i) : s.x[i];
+        if (!logX) return x;
+        return x > 0 ? std::log10(x) : std::numeric_limits<double>::quiet_NaN();
+    };
 
     // Data ranges.
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
@@ -629,15 +762,56 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     y1 += pad;
     if (!fromZero) y0 -= pad;
 
+    // How each series is drawn: its runs of finite points; isolated points are markers with
+    // their band as an error bar; a series of few points marks every point.
+    struct Look
+    {
+        std::vector<std::pair<size_t, size_t>> curve, band;
+        size_t points = 0;
+        bool marked = false, isolated = false, barred = false;
+        int dash = 0;
+    };
+    std::vector<Look> looks(series.size());
+    size_t bands = 0;
+    bool anyBar = false;
+    for (size_t k = 0; k < series.size(); k++)
+    {
+        const Series& s = series[k];
+        Look& l = looks[k];
+        l.curve = runs(s.mean.size(), [&](size_t i)
+                       { return std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]); });
+        for (const auto& [b, e] : l.curve) l.points += e - b;
+        l.isolated = !l.curve.empty() && l.points == l.curve.size();
+        l.marked = l.points <= 30;
+        l.dash = k < kSeriesColours ? 0 : k < 2 * kSeriesColours ? 1 : 2;
+        if (!s.low.empty())
+        {
+            l.band = runs(s.mean.size(),
+                          [&](size_t i) {
+                              return std::isfinite(xOf(s, i)) && std::isfinite(s.low[i]) &&
+                                     std::isfinite(s.high[i]);
+                          });
+            bool wide = false;
+            for (const auto& [b, e] : l.band) wide = wide || e - b > 1;
+            bands += wide;
+            l.barred = !l.band.empty();
+            anyBar = anyBar || (l.barred && l.isolated);
+        }
+    }
+    const double bandAlpha = bands <= 2 ? 0.2 : std::max(0.07, 0.45 / double(bands));
+
     // Fonts and sizes [px].
     const double sc = std::clamp(std::min(widthPx / 900.0, heightPx / 500.0), 0.5, 3.0);
     const int margin = int(std::lround(12 * sc));
     const int tickLen = int(std::lround(5 * sc));
     const Font titleFont{kTitleFont, 0.65 * sc, 1};
     const Font font{kFont, 0.45 * sc, 1};
+    const Font smallFont{kFont, 0.38 * sc, 1};
     const Font labelFont{kFont, 0.5 * sc, 1};
     const int textH = font.size("0").height;
     const int labelH = labelFont.size("Ag").height + labelFont.size("Ag").height / 2;
+    const int lineW = std::max(1, int(std::lround(2 * sc)));
+    const double markerR = 3.5 * sc, isolatedR = 4.5 * sc;
 
     // Legend rows: one per labelled series, plus the band note when common to all bands.
     std::string commonBand;
@@ -652,20 +826,27 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     {
         std::string text;
         Rgb colour;
-        bool line, band;
+        bool line, band, marker, bar;
+        int dash;
     };
     std::vector<Row> rows;
     for (size_t i = 0; i < series.size(); i++)
     {
         const Series& s = series[i];
+        const Look& l = looks[i];
         if (s.label.empty()) continue;
         std::string text = ascii(s.label);
         if (!bandsAgree && !s.low.empty() && !s.bandLabel.empty())
             text += " (" + ascii(s.bandLabel) + ")";
-        rows.push_back({text, seriesColour(i), true, !s.low.empty()});
+        rows.push_back({text, seriesColour(i), !l.isolated, !s.low.empty() && !l.isolated, l.marked,
+                        l.isolated && l.barred, l.dash});
     }
-    if (bandsAgree && !commonBand.empty())
-        rows.push_back({"shaded: " + ascii(commonBand), Rgb{120, 120, 120}, false, true});
+    if (bandsAgree && !commonBand.empty() && (bands > 0 || anyBar))
+        rows.push_back({std::string(bands > 0 && anyBar ? "shaded and bars: "
+                                    : bands > 0         ? "shaded: "
+                                                        : "bars: ") +
+                            ascii(commonBand),
+                        Rgb{120, 120, 120}, false, bands > 0, false, bands == 0, 0});
     const int swatch = int(std::lround(30 * sc));
     const int rowH = int(std::lround(22 * sc));
     int legendW = 0;
@@ -692,7 +873,18 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     const int right = widthPx - margin - (legendW > 0 ? legendW + margin : 0);
     const int plotW = right - left;
     if (plotW < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
-    const Axis xa = makeAxis(x0, x1, std::max(2, plotW / int(90 * sc)), false);
+    Axis xa;
+    const int xTarget = std::max(2, plotW / int(90 * sc));
+    if (logX)
+    {
+        const AxisTicks t = logAxisTicks(std::pow(10.0, x0), std::pow(10.0, x1), xTarget);
+        xa.lo = std::log10(t.lo);
+        xa.hi = std::log10(t.hi);
+        for (double v : t.at) xa.ticks.push_back(std::log10(v));
+        xa.labels = t.labels;
+    }
+    else
+        xa = makeAxis(x0, x1, xTarget, false);
 
     cv::Mat img(heightPx, widthPx, CV_8UC3, kWhite);
     const cv::Rect area(left, top, plotW, plotH);
@@ -706,44 +898,88 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         cv::line(img, fixedPoint(left, py(t)), fixedPoint(right, py(t)), kGrid, 1, cv::LINE_AA,
                  kShift);
 
-    // Data, clipped to the plot area widened by the line width (curves on the frame show).
-    const int lineW = std::max(1, int(std::lround(2 * sc)));
-    const cv::Rect clip =
-        cv::Rect(left - lineW, top - lineW, plotW + 2 * lineW, plotH + 2 * lineW) &
-        cv::Rect(0, 0, widthPx, heightPx);
-    cv::Mat roi = img(clip);
-    const auto at = [&](double x, double y) { return fixedPoint(px(x) - clip.x, py(y) - clip.y); };
+    // Data, clipped to the plot frame (drawn into the plot area only).
+    cv::Mat roi = img(area);
+    const auto at = [&](double x, double y) { return fixedPoint(px(x) - left, py(y) - top); };
     for (size_t k = 0; k < series.size(); k++)
     {
         const Series& s = series[k];
         if (s.low.empty()) continue;
         cv::Mat overlay = roi.clone();
-        const auto ok = [&](size_t i)
-        { return std::isfinite(xOf(s, i)) && std::isfinite(s.low[i]) && std::isfinite(s.high[i]); };
-        for (const auto& [b, e] : runs(s.mean.size(), ok))
+        bool any = false;
+        for (const auto& [b, e] : looks[k].band)
         {
+            if (e - b == 1 && looks[k].isolated) continue;  // an error bar, drawn later
             std::vector<cv::Point> poly;
             for (size_t i = b; i < e; i++) poly.push_back(at(xOf(s, i), s.high[i]));
             for (size_t i = e; i-- > b;) poly.push_back(at(xOf(s, i), s.low[i]));
-            if (e - b == 1)
+            if (e - b == 1)  // a band of one point between gaps: a line
                 cv::line(overlay, poly[0], poly[1], bgr(seriesColour(k)), lineW, cv::LINE_AA,
                          kShift);
             else
                 cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly},
                              bgr(seriesColour(k)), cv::LINE_AA, kShift);
+            any = true;
         }
-        cv::addWeighted(overlay, 0.2, roi, 0.8, 0, roi);
+        if (any) cv::addWeighted(overlay, bandAlpha, roi, 1 - bandAlpha, 0, roi);
     }
     for (size_t k = 0; k < series.size(); k++)
     {
         const Series& s = series[k];
-        const auto ok = [&](size_t i)
-        { return std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]); };
-        for (const auto& [b, e] : runs(s.mean.size(), ok))
+        const Look& l = looks[k];
+        const cv::Scalar c = bgr(seriesColour(k));
+        // Dense curves (more points than half the plot's pixels) thinner, so that they stay lines.
+        const int w = l.points > size_t(plotW / 2) ? std::max(1, int(std::lround(sc))) : lineW;
+        for (const auto& [b, e] : l.curve)
         {
             std::vector<cv::Point> pts;
             for (size_t i = b; i < e; i++) pts.push_back(at(xOf(s, i), s.mean[i]));
-            drawPolyline(roi, pts, bgr(seriesColour(k)), lineW);
+            if (pts.size() > 1) drawStyledPolyline(roi, pts, c, w, l.dash, sc);
+        }
+        for (const auto& [b, e] : l.band)  // error bars of isolated points
+        {
+            if (e - b != 1 || !l.isolated || !std::isfinite(s.mean[b])) continue;
+            const double x = xOf(s, b);
+            const int cap = fixedLength(3.5 * sc);
+            const cv::Point hi = at(x, s.high[b]), lo = at(x, s.low[b]);
+            const int t = std::max(1, int(std::lround(1.5 * sc)));
+            cv::line(roi, lo, hi, c, t, cv::LINE_AA, kShift);
+            cv::line(roi, hi - cv::Point(cap, 0), hi + cv::Point(cap, 0), c, t, cv::LINE_AA,
+                     kShift);
+            cv::line(roi, lo - cv::Point(cap, 0), lo + cv::Point(cap, 0), c, t, cv::LINE_AA,
+                     kShift);
+        }
+        for (const auto& [b, e] : l.curve)
+            for (size_t i = b; i < e; i++)
+            {
+                const cv::Point p = at(xOf(s, i), s.mean[i]);
+                if (l.marked || l.isolated)
+                {
+                    const double r = l.isolated ? isolatedR : markerR;
+                    cv::circle(roi, p, fixedLength(r), c, cv::FILLED, cv::LINE_AA, kShift);
+                    cv::circle(roi, p, fixedLength(r), kWhite, 1, cv::LINE_AA, kShift);
+                }
+                else if (e - b == 1)  // a point between two gaps of a curve: a dot
+                    cv::circle(roi, p, fixedLength(w), c, cv::FILLED, cv::LINE_AA, kShift);
+            }
+    }
+    // Point labels beside their points, right of them unless that leaves the frame.
+    for (size_t k = 0; k < series.size(); k++)
+    {
+        const Series& s = series[k];
+        for (size_t i = 0; i < s.pointLabels.size(); i++)
+        {
+            if (s.pointLabels[i].empty() || !std::isfinite(xOf(s, i)) || !std::isfinite(s.mean[i]))
+                continue;
+            const std::string t = ascii(s.pointLabels[i]);
+            const cv::Size ts = smallFont.size(t);
+            const double gap = markerR + 3 * sc;
+            double x = px(xOf(s, i)) - left + gap;
+            if (x + ts.width > plotW - 2) x = px(xOf(s, i)) - left - gap - ts.width;
+            const double y = py(s.mean[i]) - top - gap;
+            smallFont.put(roi, t, int(std::lround(x)),
+                          int(std::lround(std::max(y, double(ts.height + 2)))),
+                          bgr(seriesColour(k)));
         }
     }
 
@@ -791,15 +1027,32 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         cv::rectangle(img, box, kFrame, 1);
         for (size_t i = 0; i < rows.size(); i++)
         {
+            const Row& r = rows[i];
             const int x = box.x + margin;
             const int yMid = box.y + margin / 2 + int(i) * rowH + rowH / 2;
-            if (rows[i].band)
+            const cv::Scalar c = bgr(r.colour);
+            if (r.band)
                 cv::rectangle(img, cv::Rect(x, yMid - rowH / 4, swatch, rowH / 2),
-                              tint(rows[i].colour, rows[i].line ? 0.2 : 0.35), cv::FILLED);
-            if (rows[i].line)
-                cv::line(img, {x, yMid}, {x + swatch, yMid}, bgr(rows[i].colour), lineW,
-                         cv::LINE_AA);
-            font.put(img, rows[i].text, x + swatch + margin, yMid + textH / 2);
+                              tint(r.colour, r.line ? 0.2 : 0.35), cv::FILLED);
+            if (r.line)
+                drawStyledPolyline(img, {fixedPoint(x, yMid), fixedPoint(x + swatch, yMid)}, c,
+                                   lineW, r.dash, sc);
+            if (r.bar)
+            {
+                const int h = rowH / 2 - 1, cap = int(std::lround(3.5 * sc));
+                const int t = std::max(1, int(std::lround(1.5 * sc)));
+                const int xm = x + swatch / 2;
+                cv::line(img, {xm, yMid - h}, {xm, yMid + h}, c, t, cv::LINE_AA);
+                cv::line(img, {xm - cap, yMid - h}, {xm + cap, yMid - h}, c, t, cv::LINE_AA);
+                cv::line(img, {xm - cap, yMid + h}, {xm + cap, yMid + h}, c, t, cv::LINE_AA);
+            }
+            if (r.marker || (!r.line && !r.band && !r.bar))
+            {
+                const double rr = r.line ? markerR : isolatedR;
+                cv::circle(img, fixedPoint(x + swatch / 2.0, yMid), fixedLength(rr), c, cv::FILLED,
+                           cv::LINE_AA, kShift);
+            }
+            font.put(img, r.text, x + swatch + margin, yMid + textH / 2);
         }
     }
     titleFont.put(img, titleFont.fit(ascii(title), widthPx - 2 * margin), margin,

@@ -6,6 +6,7 @@
 #include <acslam/Compare.h>
 #include <acslam/Importers.h>
 #include <acslam/Interrupt.h>
+#include <acslam/LiveView.h>
 #include <acslam/ProgressLine.h>
 #include <acslam/RunMap.h>
 #include <acslam/Simulator.h>
@@ -25,6 +26,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -149,6 +151,30 @@ std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
     return static_cast<uint32_t>(v);
 }
 
+/** A positive count given as `text` to `option`. */
+size_t parseCount(const std::string& option, const std::string& text)
+{
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || v < 1)
+        throw std::invalid_argument(option + " " + text + ": not a positive integer");
+    return static_cast<size_t>(v);
+}
+
+/** ACSLAM_LIVE_HOLD_S: how long [s] the live view shows the finished run instead of waiting for
+ * a key (scripts, the tests); unset: wait. */
+double liveHoldSeconds()
+{
+    const char* v = std::getenv("ACSLAM_LIVE_HOLD_S");
+    if (!v || !*v) return -1;
+    char* end = nullptr;
+    const double s = std::strtod(v, &end);
+    if (*end != '\0' || !(s >= 0) || !std::isfinite(s))
+        throw std::invalid_argument(std::string("ACSLAM_LIVE_HOLD_S=") + v +
+                                    ": not a number of seconds >= 0");
+    return s;
+}
+
 std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
 {
     const std::string algo = cfg.methodName();
@@ -219,6 +245,15 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         "", "set", "'Section.key value': sets one INI key over the file (repeatable)", false,
         "SETTING", cmd);
     TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
+    TCLAP::SwitchArg live("", "live",
+                          "show the run in an MRPT 3D window while it runs (space: pause; "
+                          "closing the window stops the run, outputs kept); needs a display",
+                          cmd);
+    TCLAP::ValueArg<std::string> liveEvery(
+        "", "live-every",
+        "with --live, redraw every N steps (default 1; a redraw the window cannot take yet is "
+        "skipped: drawing never holds the run up)",
+        false, "", "N", cmd);
     std::string help;
     if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
 
@@ -262,30 +297,57 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         f.content.write(setting[0], setting[1], setting[2]);
     }
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
-    return [cfg, outDir = out.getValue()](std::ostream& o)
+    std::optional<LiveViewOptions> liveOptions;
+    if (liveEvery.isSet() && !live.isSet())
+        throw std::invalid_argument("--live-every: needs --live");
+    if (live.isSet())
+    {
+        if (cfg.run.method != Method::FastSLAM)
+            throw std::invalid_argument(
+                "--live: draws acslam's filters (FastSLAM1, FastSLAM2, CESLAM, ACSLAM), not " +
+                cfg.methodName() + ", which reports no state while it runs");
+        LiveViewOptions lo;
+        if (liveEvery.isSet()) lo.every = parseCount("--live-every", liveEvery.getValue());
+        lo.holdSeconds = liveHoldSeconds();
+        LiveView::requireDisplay();  // before anything runs
+        liveOptions = lo;
+    }
+    return [cfg, liveOptions, outDir = out.getValue()](std::ostream& o)
     {
         // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
         installInterruptHandlers();
         const RunInputs in = loadRunInputs(cfg);
+        std::unique_ptr<LiveView> view;
+        if (liveOptions) view = std::make_unique<LiveView>(in, mapTitle(cfg, in), *liveOptions);
         // A progress line on a terminal once the run takes over a second, nothing otherwise.
         ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
-        const SlamResult r = runSlam(cfg, in,
-                                     [&](size_t done, size_t total)
-                                     {
-                                         progress.update(done, total);
-                                         return !interruptRequested();
-                                     });
+        const SlamResult r = runSlam(
+            cfg, in,
+            [&](size_t done, size_t total)
+            {
+                progress.update(done, total);
+                return !interruptRequested();
+            },
+            view ? view->viewer() : StepViewer{});
         progress.finish();
         writeRunOutputs(r, outDir);
         writeRunMap(r, in, outDir);
-        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n";
+        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n" << std::flush;
+        const bool closed = view && view->closed();
+        if (view && !closed && !interruptRequested())
+        {
+            if (liveOptions->holdSeconds < 0)
+                std::cerr << "live view: press a key in its window, or close it, to exit\n";
+            view->showResult(r);
+        }
+        view.reset();
         if (!r.complete)
-            throw Interrupted(signalName(interruptSignal()) + " after step " +
-                                  std::to_string(r.steps.size()) + " of " +
-                                  std::to_string(in.rawlog.steps.size()) +
-                                  ": the outputs so far are in " + outDir +
-                                  " (metrics.json: \"complete\": false)",
-                              interruptSignal());
+            throw Interrupted(
+                (closed ? std::string("live view window closed") : signalName(interruptSignal())) +
+                    " after step " + std::to_string(r.steps.size()) + " of " +
+                    std::to_string(in.rawlog.steps.size()) + ": the outputs so far are in " +
+                    outDir + " (metrics.json: \"complete\": false)",
+                closed ? SIGINT : interruptSignal());
     };
 }
 
@@ -612,12 +674,14 @@ std::string SlamApp::usage()
            "                 [--ground-truth-landmarks FILE]\n"
            "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
            "                 [--seed N] [--set 'Section.key value']...\n"
+           "                 [--live [--live-every N]]\n"
            "                 --out DIR\n"
            "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
            "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
            "      metrics.json, config.ini, map.png and map.3Dscene (SceneViewer3D) into DIR\n"
            "      and prints the accuracy. On a terminal, a run over a second long shows a\n"
-           "      progress line with its ETA on stderr.\n"
+           "      progress line with its ETA on stderr. --live [--live-every N] shows the run\n"
+           "      in an MRPT 3D window (space pauses; closing it stops the run).\n"
            "  acslam-cli run --dump-defaults\n"
            "      Prints a commented INI with every option and its default.\n"
            "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"

@@ -319,7 +319,8 @@ ConfiguredFilter::ConfiguredFilter(const SlamConfig& config) : pdf(config.pf.sam
 
 namespace
 {
-SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepObserver& onStep)
+SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepObserver& onStep,
+                     const StepViewer& onView)
 {
     if (config.run.method != Method::FastSLAM) return runBaseline(config, rawlog, onStep);
     SlamResult r;
@@ -377,7 +378,9 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
         r.min_particles = std::min(r.min_particles, rec.particles);
         r.max_particles = std::max(r.max_particles, rec.particles);
         r.steps.push_back(rec);
-        if (onStep && !onStep(k + 1, rawlog.steps.size()) && k + 1 < rawlog.steps.size())
+        bool goOn = !onStep || onStep(k + 1, rawlog.steps.size());
+        if (goOn && onView) goOn = onView(StepView{k + 1, rawlog.steps.size(), &r.steps, &pdf});
+        if (!goOn && k + 1 < rawlog.steps.size())
         {
             r.complete = false;
             break;
@@ -570,9 +573,10 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
     return in;
 }
 
-SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObserver& onStep)
+SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObserver& onStep,
+                   const StepViewer& onView)
 {
-    SlamResult r = runFilter(config, in.rawlog, onStep);
+    SlamResult r = runFilter(config, in.rawlog, onStep, onView);
     r.invalid_measurements += in.rawlog.invalid_measurements;
     // An incomplete run is evaluated over the steps it did, if the truth covers any of them.
     std::vector<std::optional<TPose2D>> stepTruth = in.truth;

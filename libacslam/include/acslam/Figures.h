@@ -39,9 +39,13 @@ inline constexpr Rgb kSensorRay{110, 160, 240};        //!< light blue lines
 inline constexpr Rgb kNote{190, 20, 20};               //!< the note's text
 }  // namespace colours
 
-/** The colour of series `i` in drawLinePlot: 8 distinct colours (Tableau 10 without gray and
- * olive), then they repeat. */
+/** The colour of series `i` in drawLinePlot: the 10 distinct colours of Tableau 10, then
+ * they repeat (drawLinePlot draws series 10 to 19 dashed, 20 on dotted, so that no two look
+ * alike). */
 Rgb seriesColour(size_t i);
+
+/** Colours seriesColour() gives before it repeats. */
+inline constexpr size_t kSeriesColours = 10;
 
 /** chi^2 quantile at 95 % for 2 degrees of freedom (-2 ln 0.05). */
 inline constexpr double kChi2_95_2dof = 5.991464547107979;
@@ -63,8 +67,10 @@ EllipseAxes ellipse95(const Matrix2& cov);
  * with a non-finite coordinate are skipped. */
 struct MapFigure
 {
-    std::string title;                   //!< e.g. "ACSLAM, paper-world, seed 1"
-    std::vector<TPose2D> truePath;       //!< true robot path, a pink line (may be empty)
+    std::string title;  //!< e.g. "ACSLAM, paper-world, seed 1"
+    /** True robot path, a pink line (may be empty); a NaN pose (a step without truth) breaks
+     * it. */
+    std::vector<TPose2D> truePath;
     std::vector<TPose2D> estimatedPath;  //!< best particle's estimate per step, gray points
     std::string estimatedPathLabel = "estimated path (best particle)";  //!< its legend text
     std::vector<TPose2D> particles;  //!< particle poses at the last step (may be empty)
@@ -77,6 +83,17 @@ struct MapFigure
     std::string note;  //!< e.g. "odometry only", drawn under the legend (word-wrapped) if set
 };
 
+/** The part of the world [m] a map figure frames: the run (true and estimated paths,
+ * particles, robot) and the estimated map (landmark means, with their 95 % ellipses unless an
+ * ellipse is larger than a quarter of the rest), plus a 6 % margin (a single point: 1 m
+ * around it). True landmarks and sensor rays do not widen it: a run in a small part of a
+ * large world fills the figure, and what lies outside is cut off (and counted). */
+struct MapFrame
+{
+    double minX = 0, maxX = 0, minY = 0, maxY = 0;  //!< [m]
+};
+MapFrame mapFrame(const MapFigure& f);
+
 /** Where drawMapFigure puts things: world [m] to image [px], equal scale on both axes, y up. */
 struct MapView
 {
@@ -85,6 +102,9 @@ struct MapView
     int mapWidthPx = 0, mapHeightPx = 0;  //!< map area [px]
     double minX = 0, maxY = 0;  //!< world coordinates of the map area's top-left corner [m]
     double pxPerMetre = 1;      //!< scale [px/m]
+    /** True landmarks outside the map area (mapFrame() leaves them out); drawMapFigure says
+     * how many in a corner note. */
+    size_t trueLandmarksOutside = 0;
 
     /** Image coordinates (column, row) [px] of world point (x, y) [m]. */
     Vector2 toPixel(double x, double y) const
@@ -93,19 +113,19 @@ struct MapView
     }
 };
 
-/** The layout drawMapFigure uses for `f`: bounds of everything drawn plus a 6 % margin
- * (ellipses larger than a quarter of the scene are left to clip), a map area as wide as the
- * image minus the side panel (legend, scale bar, note), and a height [px] from the bounds'
- * aspect ratio, within [0.45, 1.4] x the map width and at least the panel's height (the
- * bounds grow in the short direction then). Throws std::invalid_argument below 200 px. */
+/** The layout drawMapFigure uses for `f`: mapFrame(f), a map area as wide as the image minus
+ * the side panel (legend, scale bar, note), and a height [px] from the frame's aspect ratio,
+ * within [0.45, 1.4] x the map width and at least the panel's height (the frame grows in the
+ * short direction then). Throws std::invalid_argument below 200 px. */
 MapView mapView(const MapFigure& f, int widthPx = 900);
 
 /** Draws `f` (Fig. 2) into a PNG `widthPx` wide (height from mapView): rays, true landmarks,
  * true path, estimated path, estimated landmarks (95 % ellipses, at least 4 px), robot (with a
- * heading tick), particles, in that order; the title above; right of the map, outside it, a
- * legend of the symbols present with counts, a scale bar (1, 2, 5 x 10^k m) and the note.
- * Throws std::runtime_error naming the file if it cannot be written (folders are not
- * created). */
+ * heading tick), particles, in that order, clipped to the map area; in its lower left corner,
+ * when some true landmarks lie outside it, how many ("12 of 134 true landmarks outside the
+ * frame"); the title above; right of the map, outside it, a legend of the symbols present
+ * with counts, a scale bar (1, 2, 5 x 10^k m) and the note. Throws std::runtime_error naming
+ * the file if it cannot be written (folders are not created). */
 void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx = 900);
 
 /** One curve of a line plot, e.g. a method's mean over seeds per step with a band. */
@@ -120,17 +140,48 @@ struct Series
      * series with a band say the same, the legend says it once ("shaded: ..."), otherwise
      * after each label. */
     std::string bandLabel;
+    /** Text beside each point (same size as mean, "" for none), e.g. the particle count N of
+     * each point of an accuracy-against-CPU curve; or empty: none. */
+    std::vector<std::string> pointLabels;
 };
 
+/** How an axis maps values to positions. */
+enum class AxisScale
+{
+    Linear,
+    Log  //!< log10 of the value; ticks and labels are the values (0.01, 0.1, 1, 10)
+};
+
+/** An axis of drawLinePlot: its range, tick positions (in values, not logarithms) and labels. */
+struct AxisTicks
+{
+    double lo = 0, hi = 1;  //!< range [value]
+    std::vector<double> at;
+    std::vector<std::string> labels;
+};
+
+/** The ticks of a log axis over [lo, hi] (0 < lo <= hi): the decades 10^k in range (every
+ * n-th, when more than `target`), or, when fewer than 3 decades fall in range, 1, 2, 5 x 10^k
+ * (then 1, 2, 3, 5, then every integer multiple; within a factor of about 1.3, the linear
+ * ticks of the range). Labels are plain
+ * numbers ("0.01", "0.2", "1", "50", "1000"), with an exponent only beyond 10^-4 .. 10^6
+ * ("1e-05", "1e+07"). The range is widened by 5 % of its log span on both sides (a single
+ * value: a factor 2). */
+AxisTicks logAxisTicks(double lo, double hi, int target = 6);
+
 /** Draws a line plot into a PNG of exactly widthPx x heightPx: title, axes with "nice" ticks
- * (1, 2, 5 x 10^k) and numbers, light grid, axis labels, the bands shaded (alpha 0.2) under
- * the curves, and a legend to the right of the plot area, so that it never hides data. The y
- * axis starts at 0 when all values are >= 0 and the smallest is below half the largest. A
- * NaN in x or mean breaks the curve, a NaN in low or high breaks the band; a point between
- * two gaps is drawn as a dot. Throws std::invalid_argument when a series' sizes disagree and
- * std::runtime_error naming the file if it cannot be written. */
+ * (1, 2, 5 x 10^k; on a log axis, logAxisTicks()) and numbers, light grid, axis labels, the
+ * bands shaded under the curves (alpha 0.2, fainter as more bands overlap), and a legend to
+ * the right of the plot area, so that it never hides data. Curves and bands are clipped to
+ * the plot frame. The y axis starts at 0 when all values are >= 0 and the smallest is below
+ * half the largest. A NaN in x or mean breaks the curve, a NaN in low or high breaks the
+ * band; on a log axis so does x <= 0. A series of few points (at most 30) marks each point;
+ * an isolated point (one between two gaps) is a marker with its band as an error bar. Series
+ * 10 to 19 are dashed, from 20 on dotted (the colours repeat). Throws std::invalid_argument
+ * when a series' sizes disagree and std::runtime_error naming the file if it cannot be
+ * written. */
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
                   const std::vector<Series>& series, const std::string& pngPath, int widthPx = 900,
-                  int heightPx = 500);
+                  int heightPx = 500, AxisScale xScale = AxisScale::Linear);
 
 }  // namespace acslam

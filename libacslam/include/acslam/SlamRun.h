@@ -12,6 +12,7 @@
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFileBase.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -173,6 +174,25 @@ struct RunInputs
     std::string truthSource;  //!< names the truth in error messages
 };
 
+/** What a StepViewer sees after each step of runSlam(): the step, the records so far and
+ * acslam's filter, valid only during the call. Nothing is copied for it: a viewer reads what it
+ * draws (e.g. mapFigureOf(const StepView&, ...) in RunMap.h), and costs nothing when absent. */
+struct StepView
+{
+    size_t done = 0;   //!< steps done; the step just done is done - 1
+    size_t total = 0;  //!< steps in the rawlog
+    /** One record per step done: estimates, particle counts, ESS (no errors yet: those come
+     * from evaluate() after the run). */
+    const std::vector<StepRecord>* records = nullptr;
+    /** acslam's filter after the step (its particles and their maps); null for MRPT's
+     * methods, which report no state while they run. */
+    const FastSlamPdf* pdf = nullptr;
+};
+
+/** Called after each step with its StepView; returning false stops the run there, as a
+ * StepObserver does. */
+using StepViewer = std::function<bool(const StepView& view)>;
+
 /** Loads the configured rawlog, ground truth and true landmarks. Throws naming the file. */
 RunInputs loadRunInputs(const SlamConfig& config);
 
@@ -182,10 +202,11 @@ RunInputs loadRunInputs(const SlamConfig& config);
 RunInputs runInputsOf(const Dataset& dataset, const std::string& name);
 
 /** Runs the configured method over loaded inputs and evaluates it against their truth.
- * `onStep` is called after each step; when it returns false the run stops there (after at
- * least one step) and is evaluated over the steps done, with `complete` false. */
+ * `onStep` is called after each step, then `onView` (acslam's filters only: MRPT's methods
+ * call only `onStep`); when either returns false the run stops there (after at least one
+ * step) and is evaluated over the steps done, with `complete` false. */
 SlamResult runSlam(const SlamConfig& config, const RunInputs& inputs,
-                   const StepObserver& onStep = {});
+                   const StepObserver& onStep = {}, const StepViewer& onView = {});
 
 /** Runs the configured algorithm over the configured rawlog. Throws std::runtime_error or
  * std::invalid_argument with a message naming the file, entry or key on bad input. */

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# CTest: acslam-cli run --live.
+#  - Without a display (DISPLAY unset, or naming no X server) --live is a one-line error and a
+#    non-zero exit, before anything runs (no output folder).
+#  - Under Xvfb: kf-slam_demo with --live --live-every 5 shows the scene: a screenshot of the
+#    window (xwd, converted by netpbm) at the end of the run (held by ACSLAM_LIVE_HOLD_S) has
+#    the scene's colours in enough pixels (image_colours: true path, estimated landmarks,
+#    particles, sensor rays, the grid, a white background), not a blank window; SIGTERM
+#    during the hold ends it, the run complete (exit 0).
+#  - Closing the window (WM_DELETE_WINDOW, as a window manager sends it: x11_close_window.py)
+#    stops a run like SIGINT: outputs kept, metrics.json "complete": false, exit 130.
+# Skips (exit 77) only where Xvfb cannot start. The screenshot is kept as live_view.png in the
+# test's working directory (the build's tests/ folder).
+# Usage: live_view.sh ACSLAM_CLI IMAGE_COLOURS SOURCE_DIR
+set -euo pipefail
+cli=$1 colours=$2 src=$3
+data=/usr/share/mrpt/datasets
+rawlog=$data/kf-slam_demo.rawlog
+gt=$data/kf-slam_demo_ground_truth_robot_path.txt
+gtl=$data/kf-slam_demo_ground_truth.txt
+[ -f "$rawlog" ] || { echo "needs $rawlog (apt-get install mrpt-common)"; exit 1; }
+for tool in xwd xwdtopnm pnmtopng python3; do
+    command -v "$tool" >/dev/null || { echo "FAIL: needs $tool (bash scripts/setup.sh installs it)"; exit 1; }
+done
+work=$(mktemp -d)
+xvfb=
+cleanup() {
+    if [ -n "$xvfb" ]; then kill "$xvfb" 2>/dev/null || true; wait "$xvfb" 2>/dev/null || true; fi
+    rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+field() { sed -n "s/^  \"$1\": \(.*\),\?$/\1/p" "$2" | tr -d ','; }
+# The leak checker of a sanitizer build: the GUI libraries (GTK, Mesa, fontconfig) keep
+# allocations until exit by design; ours are still checked.
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$src/tests/lsan-gui.supp:print_suppressions=0"
+
+# --- no display -----------------------------------------------------------------------------
+for display in "" ":64999"; do
+    if [ -z "$display" ]; then environment=(-u DISPLAY); else environment=("DISPLAY=$display"); fi
+    rc=0
+    env "${environment[@]}" "$cli" run --rawlog "$rawlog" --out "$work/none" --live \
+        >"$work/out.txt" 2>"$work/err.txt" || rc=$?
+    [ "$rc" -ne 0 ] || fail "--live without a display (DISPLAY='$display') exited 0"
+    [ "$(wc -l <"$work/err.txt")" -eq 1 ] ||
+        { cat "$work/err.txt"; fail "--live without a display: not a one-line error"; }
+    if [ -z "$display" ]; then
+        grep -q "^acslam-cli: error: --live: no display: DISPLAY is not set" "$work/err.txt" ||
+            { cat "$work/err.txt"; fail "--live, DISPLAY unset: message"; }
+    else
+        grep -q "^acslam-cli: error: --live: cannot open display '$display'" "$work/err.txt" ||
+            { cat "$work/err.txt"; fail "--live, DISPLAY=$display: message"; }
+    fi
+    [ ! -e "$work/none" ] || fail "--live without a display ran (it wrote $work/none)"
+done
+echo "no display: one-line errors, nothing run"
+
+# --- Xvfb -----------------------------------------------------------------------------------
+command -v Xvfb >/dev/null || { echo "SKIP: Xvfb is not installed (apt-get install xvfb)"; exit 77; }
+# -displayfd: the server picks a free display and writes its number once it accepts clients.
+exec 3>"$work/display"
+Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -br >"$work/xvfb.log" 2>&1 &
+xvfb=$!
+exec 3>&-
+for _ in $(seq 1 200); do
+    [ -s "$work/display" ] && break
+    kill -0 "$xvfb" 2>/dev/null || break
+    sleep 0.05
+done
+[ -s "$work/display" ] || { cat "$work/xvfb.log"; echo "SKIP: Xvfb cannot start"; exit 77; }
+export DISPLAY=:$(head -1 "$work/display")
+
+# The window (1000 x 750 at the top left, no window manager) grabbed once the outputs are
+# written, while the last frame is held on screen; retried until the last frame is drawn.
+ACSLAM_LIVE_HOLD_S=60 "$cli" run --rawlog "$rawlog" --ground-truth "$gt" \
+    --ground-truth-landmarks "$gtl" --out "$work/run" --live --live-every 5 \
+    >"$work/out.txt" 2>"$work/err.txt" &
+pid=$!
+for _ in $(seq 1 1200); do
+    grep -q "^outputs in" "$work/out.txt" && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+done
+grep -q "^outputs in" "$work/out.txt" || { cat "$work/err.txt"; fail "the live run did not finish"; }
+checks=(0,0,1000,750 true_path=235,40,150:100 estimated_landmarks=220,20,20:300
+        particles=20,160,40:5 sensor_rays=110,160,240:200 grid=200,200,200:5000
+        background=255,255,255:300000)
+shown=no
+for _ in $(seq 1 40); do
+    xwd -root -silent | xwdtopnm 2>/dev/null | pnmtopng >"$work/live_view.png"
+    if "$colours" "$work/live_view.png" "${checks[@]}" >"$work/colours.txt"; then
+        shown=yes
+        break
+    fi
+    sleep 0.25
+done
+cp "$work/live_view.png" live_view.png 2>/dev/null || true
+cat "$work/colours.txt"
+[ "$shown" = yes ] || fail "the live view does not show the scene (see live_view.png)"
+kill -TERM "$pid"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" -eq 0 ] || { cat "$work/err.txt"; fail "SIGTERM during the hold: exit $rc, expected 0"; }
+[ "$(field complete "$work/run/metrics.json")" = true ] || fail "the live run is not complete"
+[ "$(field steps "$work/run/metrics.json")" = 250 ] || fail "the live run did not do 250 steps"
+
+# --- closing the window stops the run -------------------------------------------------------
+# 2000 particles of FastSLAM 2.0: seconds of work, so the window, closed half a second after it
+# appears, closes mid-run.
+"$cli" run --rawlog "$rawlog" --out "$work/closed" --live --algorithm FastSLAM2 \
+    --set "PF_options.sampleSize 2000" >"$work/out.txt" 2>"$work/err.txt" &
+pid=$!
+python3 "$src/tests/x11_close_window.py" "acslam: " 120 0.5 || fail "no live view window to close"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" -eq 130 ] || { cat "$work/err.txt"; fail "closing the window: exit $rc, expected 130"; }
+grep -q "^acslam-cli: interrupted: live view window closed after step [0-9]* of 250: the outputs so far are in" \
+    "$work/err.txt" || { cat "$work/err.txt"; fail "closing the window: message"; }
+m=$work/closed/metrics.json
+[ "$(field complete "$m")" = false ] || fail "closing the window: $m: complete is not false"
+[ "$(field steps "$m")" -lt 250 ] || fail "closing the window: $m: all 250 steps done"
+for f in trajectory.tum landmarks.txt steps.csv config.ini map.png map.3Dscene; do
+    [ -s "$work/closed/$f" ] || fail "closing the window: no $f"
+done
+echo "live view: the scene on screen, SIGTERM ends the hold, closing the window stopped the" \
+    "run after step $(field steps "$m") of 250 (exit 130, complete false)"
