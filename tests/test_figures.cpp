@@ -304,18 +304,20 @@ TEST_CASE("map figure: the frame is the run and its map, true landmarks beyond i
         CHECK(q.x() > v.left);
         CHECK(q.x() < v.left + v.mapWidthPx);
     }
-    // The corner note, in the true landmarks' ring colour, in the map's lower left corner.
-    const cv::Rect corner(v.left, v.top + v.mapHeightPx - v.mapHeightPx / 6, v.mapWidthPx / 2,
-                          v.mapHeightPx / 6);
+    // The note, in the true landmarks' ring colour, under the map's lower left corner.
+    CHECK(img.rows == v.heightPx);
+    const cv::Rect corner(v.left, v.top + v.mapHeightPx + 1, v.mapWidthPx / 2,
+                          v.heightPx - v.top - v.mapHeightPx - 1);
     CHECK(countInk(img(corner), colours::kTrueLandmarkRing) > 100);
 
     // Everything in the frame: no note.
     MapFigure inside = f;
     inside.trueLandmarks.resize(0);
     for (const auto& lm : f.estimatedLandmarks) inside.trueLandmarks.push_back(lm.mean);
-    CHECK(mapView(inside).trueLandmarksOutside == 0);
-    drawMapFigure(inside, png);
-    CHECK(countInk(readPng(png)(corner), colours::kTrueLandmarkRing) < 60);  // the rings only
+    const MapView all = mapView(inside);
+    CHECK(all.trueLandmarksOutside == 0);
+    CHECK(all.mapHeightPx == v.mapHeightPx);
+    CHECK(all.heightPx < v.heightPx);  // no row for a note
 }
 
 TEST_CASE("log axis: ticks and labels are the quantities, 1-2-5 within few decades", "[figures]")
@@ -372,6 +374,36 @@ TEST_CASE("log axis: ticks and labels are the quantities, 1-2-5 within few decad
     CHECK(countColour(img, seriesColour(1)) > 40);  // the marker and its error bar
     s.pointLabels = {"5"};
     CHECK_THROWS_AS(drawLinePlot("t", "x", "y", {s}, png), std::invalid_argument);
+}
+
+TEST_CASE("line plot: a dense jumpy series is its mean per pixel column, its range shaded",
+          "[figures]")
+{
+    // 5000 steps jumping between 10 and 50 (a KLD particle count): drawn point by point, a
+    // solid block from 10 to 50.
+    Series s;
+    s.label = "particles";
+    for (int i = 0; i < 5000; i++) s.mean.push_back(i % 2 ? 10.0 : 50.0);
+    const std::string png = tempDir("fig_dense") + "/dense.png";
+    drawLinePlot("dense", "step", "particles", {s}, png);
+    const cv::Mat img = readPng(png);
+    // Rows holding the curve's colour left of the legend: a line near 30, not 10..50.
+    const cv::Vec3b c = bgr(seriesColour(0));
+    int first = img.rows, last = -1;
+    size_t tinted = 0;
+    const cv::Vec3d tint(255 - 0.2 * (255 - c[0]), 255 - 0.2 * (255 - c[1]),
+                         255 - 0.2 * (255 - c[2]));
+    for (int r = 0; r < img.rows; r++)
+        for (int k = 0; k < img.cols / 2; k++)  // the plot, not the legend
+        {
+            const cv::Vec3b v = img.at<cv::Vec3b>(r, k);
+            if (v == c) first = std::min(first, r), last = r;
+            tinted += cv::norm(cv::Vec3d(v[0], v[1], v[2]) - tint) < 3;
+        }
+    REQUIRE(last >= first);
+    CHECK(last - first < 20);  // of the ~300 rows from 10 to 50
+    CHECK(countColour(img, seriesColour(0)) > 300);
+    CHECK(tinted > 50000);  // the range, 10..50, shaded
 }
 
 TEST_CASE("line plot: curves and bands stay inside the plot frame", "[figures]")

@@ -256,7 +256,8 @@ void saveMapFigure(const MapFigure& f, const std::string& path)
     std::ofstream o(path);
     if (!o) throw std::runtime_error(path + ": cannot write");
     o.precision(9);
-    o << "title " << f.title << "\nnote " << f.note << "\n";
+    o << "title " << f.title << "\nnote " << f.note << "\npath_label " << f.estimatedPathLabel
+      << "\n";
     o << "robot " << f.robot.x << " " << f.robot.y << " " << f.robot.phi << "\n";
     for (const auto& p : f.truePath) o << "T " << p.x << " " << p.y << " " << p.phi << "\n";
     for (const auto& p : f.estimatedPath) o << "E " << p.x << " " << p.y << " " << p.phi << "\n";
@@ -299,6 +300,8 @@ MapFigure loadMapFigure(const std::string& path)
             f.title = rest;
         else if (key == "note")
             f.note = rest;
+        else if (key == "path_label")
+            f.estimatedPathLabel = rest;
         else if (key == "robot" && (s >> a >> b >> c))
             f.robot = {a, b, c};
         else if ((key == "T" || key == "E" || key == "P") && (s >> a >> b >> c))
@@ -981,8 +984,22 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
         if (!counts.empty())
             drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles",
                          counts, outDir + "/fig_particles_" + fileSafe(d) + ".png");
-        drawLinePlot("Localization error per step, " + d, "step", "position error [m]", err,
-                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png");
+        // One method far worse than another (e.g. MRPT's RBPF on odometry only: 100 m where
+        // the others stay within metres) would squash the others on a linear axis: log then.
+        double lowestPeak = std::numeric_limits<double>::infinity(), highestPeak = 0;
+        for (const auto& s : err)
+        {
+            double peak = 0;
+            for (double v : s.mean)
+                if (std::isfinite(v)) peak = std::max(peak, v);
+            if (peak > 0) lowestPeak = std::min(lowestPeak, peak);
+            highestPeak = std::max(highestPeak, peak);
+        }
+        const bool logError = highestPeak > 10 * lowestPeak;
+        drawLinePlot("Localization error per step, " + d, "step",
+                     logError ? "position error [m], log scale" : "position error [m]", err,
+                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png", 900, 500,
+                     AxisScale::Linear, logError ? AxisScale::Log : AxisScale::Linear);
         drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
                      "filter CPU of a run [s], log scale", "position RMSE [m]",
                      accuracyAgainstCpu(stats[d], methods),

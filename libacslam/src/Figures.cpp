@@ -11,10 +11,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -506,6 +508,7 @@ MapView mapView(const MapFigure& f, int widthPx)
         v.trueLandmarksOutside += q.x() < v.left || q.x() > v.left + v.mapWidthPx ||
                                   q.y() < v.top || q.y() > v.top + v.mapHeightPx;
     }
+    if (v.trueLandmarksOutside > 0) v.heightPx += st.rowHeight;  // the note under the map
     return v;
 }
 
@@ -513,6 +516,18 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
 {
     const MapView v = mapView(f, widthPx);
     const MapStyle st(widthPx);
+    // An estimated path whose dots would overlap (on average closer than 2.5 dot radii, e.g.
+    // thousands of steps) is a thin line: dots would pave over the true path.
+    double pathPx = 0;
+    size_t segments = 0;
+    for (size_t i = 1; i < f.estimatedPath.size(); i++)
+    {
+        const auto &a = f.estimatedPath[i - 1], &b = f.estimatedPath[i];
+        if (!finite(a.x, a.y) || !finite(b.x, b.y)) continue;
+        pathPx += std::hypot(b.x - a.x, b.y - a.y) * v.pxPerMetre;
+        segments++;
+    }
+    const bool pathAsLine = segments > 0 && pathPx / double(segments) < 2.5 * st.px(2.2);
     cv::Mat img(v.heightPx, v.widthPx, CV_8UC3, kWhite);
     const cv::Rect area(v.left, v.top, v.mapWidthPx, v.mapHeightPx);
     {
@@ -520,6 +535,7 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
         const auto px = [&](double x, double y) -> Vector2
         { return v.toPixel(x, y) - Vector2(v.left, v.top); };
         const int thick = std::max(1, int(std::lround(2 * st.s)));
+        const int thin = std::max(1, int(std::lround(st.s)));
 
         const Vector2 robot = px(f.robot.x, f.robot.y);
         const bool robotOk = finite(f.robot.x, f.robot.y);
@@ -543,8 +559,20 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
             for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(tp[i].x, tp[i].y)));
             drawPolyline(map, pts, bgr(colours::kTruePath), thick);
         }
-        for (const auto& p : f.estimatedPath)
-            if (finite(p.x, p.y)) drawSymbol(map, Symbol::EstimatedPath, px(p.x, p.y), st);
+        if (pathAsLine)
+        {
+            const auto& ep = f.estimatedPath;
+            for (const auto& [b, e] :
+                 runs(ep.size(), [&](size_t i) { return finite(ep[i].x, ep[i].y); }))
+            {
+                std::vector<cv::Point> pts;
+                for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(ep[i].x, ep[i].y)));
+                drawPolyline(map, pts, bgr(colours::kEstimatedPath), thin);
+            }
+        }
+        else
+            for (const auto& p : f.estimatedPath)
+                if (finite(p.x, p.y)) drawSymbol(map, Symbol::EstimatedPath, px(p.x, p.y), st);
         for (const auto& lm : f.estimatedLandmarks)
         {
             if (!finite(lm.mean.x(), lm.mean.y())) continue;
@@ -557,21 +585,14 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
         for (const auto& p : f.particles)
             if (finite(p.x, p.y)) drawSymbol(map, Symbol::Particle, px(p.x, p.y), st);
     }
-    if (v.trueLandmarksOutside > 0)  // a note in the lower left corner of the map, on white
+    if (v.trueLandmarksOutside > 0)  // a note under the map's lower left corner
     {
         const std::string text = std::to_string(v.trueLandmarksOutside) + " of " +
                                  std::to_string(f.trueLandmarks.size()) +
                                  " true landmarks outside the frame";
-        int base = 0;
-        const cv::Size ts = st.text.size(text, &base);
-        const int pad = int(std::lround(st.px(5)));
-        const cv::Rect box(area.x + 1, area.y + area.height - ts.height - base - 2 * pad - 1,
-                           std::min(ts.width + 2 * pad, area.width - 2),
-                           ts.height + base + 2 * pad);
-        cv::rectangle(img, box, kWhite, cv::FILLED);
-        cv::rectangle(img, box, kFrame, 1);
-        st.text.put(img, st.text.fit(text, box.width - 2 * pad), box.x + pad,
-                    box.y + pad + ts.height, bgr(colours::kTrueLandmarkRing));
+        st.text.put(img, st.text.fit(text, area.width), area.x,
+                    area.y + area.height + st.rowHeight / 2 + st.text.size("A").height / 2,
+                    bgr(colours::kTrueLandmarkRing));
     }
     cv::rectangle(img, area, kFrame, 1);
 
@@ -584,7 +605,13 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
         for (size_t i = 0; i < panel.rows.size(); i++)
         {
             const int yMid = box.y + st.margin / 2 + int(i) * st.rowHeight + st.rowHeight / 2;
-            drawLegendSwatch(img, panel.rows[i].symbol, box.x + st.margin, yMid, st);
+            if (panel.rows[i].symbol == Symbol::EstimatedPath && pathAsLine)
+                drawPolyline(img,
+                             {fixedPoint(box.x + st.margin, yMid),
+                              fixedPoint(box.x + st.margin + st.swatch, yMid)},
+                             bgr(colours::kEstimatedPath), std::max(1, int(std::lround(st.s))));
+            else
+                drawLegendSwatch(img, panel.rows[i].symbol, box.x + st.margin, yMid, st);
             st.text.put(img, panel.rows[i].text, box.x + 2 * st.margin + st.swatch,
                         yMid + st.text.size("A").height / 2);
         }
@@ -715,12 +742,12 @@ void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const c
 }  // namespace
 
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
-                  const std::vector<Series>& series, const std::string& pngPath, int widthPx,
-                  int heightPx, AxisScale xScale)
+                  const std::vector<Series>& input, const std::string& pngPath, int widthPx,
+                  int heightPx, AxisScale xScale, AxisScale yScale)
 {
     if (widthPx < 200 || heightPx < 150)
         throw std::invalid_argument("drawLinePlot: image below 200 x 150 px");
-    for (const auto& s : series)
+    for (const auto& s : input)
     {
         const auto bad = [&](const std::string& what)
         { throw std::invalid_argument("drawLinePlot: series '" + s.label + "': " + what); };
@@ -730,14 +757,28 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         if (!s.pointLabels.empty() && s.pointLabels.size() != s.mean.size())
             bad("pointLabels and mean differ in size");
     }
-    const bool logX = xScale == AxisScale::Log;
-    // x as plotted: the value, or its log10 (NaN where not positive).
-    const auto xOf = [&](const Series& s, size_t i)
+    const bool logX = xScale == AxisScale::Log, logY = yScale == AxisScale::Log;
+    // The series in plot coordinates: on a log axis the log10 of each value; x <= 0 and a
+    // mean <= 0 there are gaps, a band edge <= 0 runs to below the axis (-inf for now).
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double below = -std::numeric_limits<double>::infinity();
+    std::vector<Series> series = input;
+    for (auto& s : series)
     {
-        const double x = s.x.empty() ? double(i) : s.x[i];
-        if (!logX) return x;
-        return x > 0 ? std::log10(x) : std::numeric_limits<double>::quiet_NaN();
-    };
+        if (logX)
+        {
+            if (s.x.empty())
+                for (size_t i = 0; i < s.mean.size(); i++) s.x.push_back(double(i));
+            for (double& x : s.x) x = x > 0 ? std::log10(x) : nan;
+        }
+        if (logY)
+        {
+            for (double& v : s.mean) v = v > 0 ? std::log10(v) : nan;
+            for (auto* edge : {&s.low, &s.high})
+                for (double& v : *edge) v = v > 0 ? std::log10(v) : v <= 0 ? below : nan;
+        }
+    }
+    const auto xOf = [&](const Series& s, size_t i) { return s.x.empty() ? double(i) : s.x[i]; };
 
     // Data ranges.
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
@@ -756,11 +797,176 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             }
         }
     if (!(x0 <= x1)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-    const bool fromZero = y0 >= 0 && y0 < 0.5 * y1;
+    const double dataY0 = y0, dataY1 = y1;  // for a log axis
+    if (logY)                               // band edges <= 0: far below the axis, clipped
+        for (auto& s : series)
+            for (auto* edge : {&s.low, &s.high})
+                for (double& v : *edge)
+                    if (v == below) v = y0 - 10;
+    const bool fromZero = !logY && y0 >= 0 && y0 < 0.5 * y1;
     if (fromZero) y0 = 0;
     const double pad = 0.04 * (y1 - y0);
     y1 += pad;
     if (!fromZero) y0 -= pad;
+
+    // Series of more points than half the image is wide: drawn binned by pixel column (see
+    // below); one without a band gets the range of each bin as its band.
+    std::vector<bool> dense(series.size(), false);
+    for (size_t k = 0; k < series.size(); k++)
+    {
+        Series& s = series[k];
+        size_t n = 0;
+        for (size_t i = 0; i < s.mean.size(); i++)
+            n += std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]);
+        dense[k] = n > size_t(widthPx / 2);
+        if (dense[k] && s.low.empty())
+        {
+            s.low = s.high = s.mean;
+            s.bandLabel = "min..max per 3 pixel columns";
+        }
+    }
+
+    // Fonts and sizes [px].
+    const double sc = std::clamp(std::min(widthPx / 900.0, heightPx / 500.0), 0.5, 3.0);
+    const int margin = int(std::lround(12 * sc));
+    const int tickLen = int(std::lround(5 * sc));
+    const Font titleFont{kTitleFont, 0.65 * sc, 1};
+    const Font font{kFont, 0.45 * sc, 1};
+    const Font smallFont{kFont, 0.38 * sc, 1};
+    const Font labelFont{kFont, 0.5 * sc, 1};
+    const int textH = font.size("0").height;
+    const int labelH = labelFont.size("Ag").height + labelFont.size("Ag").height / 2;
+    const int lineW = std::max(1, int(std::lround(2 * sc)));
+    const double markerR = 3.5 * sc, isolatedR = 4.5 * sc;
+
+    // Legend rows: one per labelled series, plus the band note when common to all bands.
+    std::string commonBand;
+    bool bandsAgree = true;
+    for (const auto& s : series)
+    {
+        if (s.low.empty()) continue;
+        if (commonBand.empty()) commonBand = s.bandLabel;
+        bandsAgree = bandsAgree && s.bandLabel == commonBand;
+    }
+    struct Row
+    {
+        std::string text;
+        Rgb colour;
+        bool line = false, band = false, marker = false, bar = false;
+        int dash = 0;
+        size_t series = SIZE_MAX;  //!< the series it names; SIZE_MAX: the band note
+    };
+    std::vector<Row> rows;
+    for (size_t i = 0; i < series.size(); i++)
+    {
+        const Series& s = series[i];
+        if (s.label.empty()) continue;
+        std::string text = ascii(s.label);
+        if (!bandsAgree && !s.low.empty() && !s.bandLabel.empty())
+            text += " (" + ascii(s.bandLabel) + ")";
+        Row r;
+        r.text = text;
+        r.colour = seriesColour(i);
+        r.series = i;
+        rows.push_back(r);
+    }
+    if (bandsAgree && !commonBand.empty())  // its text once the looks are known, below
+    {
+        Row r;
+        r.text = "shaded and bars: " + ascii(commonBand);  // the longest it can be
+        r.colour = Rgb{120, 120, 120};
+        rows.push_back(r);
+    }
+    const int swatch = int(std::lround(30 * sc));
+    const int rowH = int(std::lround(22 * sc));
+    int legendW = 0;
+    if (!rows.empty())
+    {
+        int tw = 0;
+        for (const auto& r : rows) tw = std::max(tw, font.size(r.text).width);
+        const int maxText = int(0.4 * widthPx) - swatch - 3 * margin;
+        tw = std::min(tw, maxText);
+        for (auto& r : rows) r.text = font.fit(r.text, maxText);
+        legendW = swatch + tw + 3 * margin;
+    }
+
+    // Plot area: y axis first (its labels set the left margin), then x.
+    const int titleH = titleFont.size("Ag").height + 2 * margin;
+    const int top = titleH;
+    const int bottom = heightPx - margin - labelH - textH - 2 * tickLen;
+    const int plotH = bottom - top;
+    if (plotH < 40) throw std::invalid_argument("drawLinePlot: image too short");
+    Axis ya;
+    const int yTarget = std::max(2, plotH / int(55 * sc));
+    if (logY)
+    {
+        const AxisTicks t = logAxisTicks(std::pow(10.0, dataY0), std::pow(10.0, dataY1), yTarget);
+        ya.lo = std::log10(t.lo);
+        ya.hi = std::log10(t.hi);
+        for (double v : t.at) ya.ticks.push_back(std::log10(v));
+        ya.labels = t.labels;
+    }
+    else
+        ya = makeAxis(y0, y1, yTarget, true);
+    int yTickW = 0;
+    for (const auto& l : ya.labels) yTickW = std::max(yTickW, font.size(l).width);
+    const int left = margin + (yLabel.empty() ? 0 : labelH) + yTickW + 2 * tickLen;
+    const int right = widthPx - margin - (legendW > 0 ? legendW + margin : 0);
+    const int plotW = right - left;
+    if (plotW < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
+    Axis xa;
+    const int xTarget = std::max(2, plotW / int(90 * sc));
+    if (logX)
+    {
+        const AxisTicks t = logAxisTicks(std::pow(10.0, x0), std::pow(10.0, x1), xTarget);
+        xa.lo = std::log10(t.lo);
+        xa.hi = std::log10(t.hi);
+        for (double v : t.at) xa.ticks.push_back(std::log10(v));
+        xa.labels = t.labels;
+    }
+    else
+        xa = makeAxis(x0, x1, xTarget, false);
+
+    cv::Mat img(heightPx, widthPx, CV_8UC3, kWhite);
+    const cv::Rect area(left, top, plotW, plotH);
+    const auto px = [&](double x) { return left + (x - xa.lo) / (xa.hi - xa.lo) * plotW; };
+    const auto py = [&](double y) { return bottom - (y - ya.lo) / (ya.hi - ya.lo) * plotH; };
+
+    // Dense series binned: runs of k consecutive entries (k = 3 x entries / plot width,
+    // rounded up: about three pixel columns each), each drawn at the mean of its points, with
+    // its lowest and highest band edge (or point) as the band. The mean of a bin of k steps
+    // that jump between two values wanders by 1/k of their difference: a line, not an area.
+    for (size_t k = 0; k < series.size(); k++)
+    {
+        if (!dense[k]) continue;
+        Series& s = series[k];
+        const size_t per =
+            std::max<size_t>(2, (3 * s.mean.size() + size_t(plotW) - 1) / size_t(plotW));
+        Series b;
+        b.label = s.label;
+        b.bandLabel = s.bandLabel;
+        for (size_t first = 0; first < s.mean.size(); first += per)
+        {
+            double sx = 0, sy = 0, lo = nan, hi = nan;
+            size_t n = 0;
+            for (size_t i = first; i < std::min(s.mean.size(), first + per); i++)
+            {
+                const double x = xOf(s, i);
+                if (!std::isfinite(x)) continue;
+                if (std::isfinite(s.mean[i])) sx += x, sy += s.mean[i], n++;
+                if (std::isfinite(s.low[i]) && std::isfinite(s.high[i]))
+                {
+                    lo = std::isnan(lo) ? s.low[i] : std::min(lo, s.low[i]);
+                    hi = std::isnan(hi) ? s.high[i] : std::max(hi, s.high[i]);
+                }
+            }
+            b.x.push_back(n ? sx / double(n) : nan);
+            b.mean.push_back(n ? sy / double(n) : nan);
+            b.low.push_back(n ? lo : nan);
+            b.high.push_back(n ? hi : nan);
+        }
+        s = b;
+    }
 
     // How each series is drawn: its runs of finite points; isolated points are markers with
     // their band as an error bar; a series of few points marks every point.
@@ -800,96 +1006,28 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     }
     const double bandAlpha = bands <= 2 ? 0.2 : std::max(0.07, 0.45 / double(bands));
 
-    // Fonts and sizes [px].
-    const double sc = std::clamp(std::min(widthPx / 900.0, heightPx / 500.0), 0.5, 3.0);
-    const int margin = int(std::lround(12 * sc));
-    const int tickLen = int(std::lround(5 * sc));
-    const Font titleFont{kTitleFont, 0.65 * sc, 1};
-    const Font font{kFont, 0.45 * sc, 1};
-    const Font smallFont{kFont, 0.38 * sc, 1};
-    const Font labelFont{kFont, 0.5 * sc, 1};
-    const int textH = font.size("0").height;
-    const int labelH = labelFont.size("Ag").height + labelFont.size("Ag").height / 2;
-    const int lineW = std::max(1, int(std::lround(2 * sc)));
-    const double markerR = 3.5 * sc, isolatedR = 4.5 * sc;
-
-    // Legend rows: one per labelled series, plus the band note when common to all bands.
-    std::string commonBand;
-    bool bandsAgree = true;
-    for (const auto& s : series)
+    for (auto& r : rows)
     {
-        if (s.low.empty()) continue;
-        if (commonBand.empty()) commonBand = s.bandLabel;
-        bandsAgree = bandsAgree && s.bandLabel == commonBand;
+        if (r.series == SIZE_MAX)  // the band note
+        {
+            r.text = std::string(bands > 0 && anyBar ? "shaded and bars: "
+                                 : bands > 0         ? "shaded: "
+                                                     : "bars: ") +
+                     ascii(commonBand);
+            r.text = font.fit(r.text, legendW - swatch - 3 * margin);
+            r.band = bands > 0;
+            r.bar = bands == 0;
+            continue;
+        }
+        const Look& l = looks[r.series];
+        r.line = !l.isolated;
+        r.band = !series[r.series].low.empty() && !l.isolated;
+        r.marker = l.marked;
+        r.bar = l.isolated && l.barred;
+        r.dash = l.dash;
     }
-    struct Row
-    {
-        std::string text;
-        Rgb colour;
-        bool line, band, marker, bar;
-        int dash;
-    };
-    std::vector<Row> rows;
-    for (size_t i = 0; i < series.size(); i++)
-    {
-        const Series& s = series[i];
-        const Look& l = looks[i];
-        if (s.label.empty()) continue;
-        std::string text = ascii(s.label);
-        if (!bandsAgree && !s.low.empty() && !s.bandLabel.empty())
-            text += " (" + ascii(s.bandLabel) + ")";
-        rows.push_back({text, seriesColour(i), !l.isolated, !s.low.empty() && !l.isolated, l.marked,
-                        l.isolated && l.barred, l.dash});
-    }
-    if (bandsAgree && !commonBand.empty() && (bands > 0 || anyBar))
-        rows.push_back({std::string(bands > 0 && anyBar ? "shaded and bars: "
-                                    : bands > 0         ? "shaded: "
-                                                        : "bars: ") +
-                            ascii(commonBand),
-                        Rgb{120, 120, 120}, false, bands > 0, false, bands == 0, 0});
-    const int swatch = int(std::lround(30 * sc));
-    const int rowH = int(std::lround(22 * sc));
-    int legendW = 0;
-    if (!rows.empty())
-    {
-        int tw = 0;
-        for (const auto& r : rows) tw = std::max(tw, font.size(r.text).width);
-        const int maxText = int(0.4 * widthPx) - swatch - 3 * margin;
-        tw = std::min(tw, maxText);
-        for (auto& r : rows) r.text = font.fit(r.text, maxText);
-        legendW = swatch + tw + 3 * margin;
-    }
-
-    // Plot area: y axis first (its labels set the left margin), then x.
-    const int titleH = titleFont.size("Ag").height + 2 * margin;
-    const int top = titleH;
-    const int bottom = heightPx - margin - labelH - textH - 2 * tickLen;
-    const int plotH = bottom - top;
-    if (plotH < 40) throw std::invalid_argument("drawLinePlot: image too short");
-    const Axis ya = makeAxis(y0, y1, std::max(2, plotH / int(55 * sc)), true);
-    int yTickW = 0;
-    for (const auto& l : ya.labels) yTickW = std::max(yTickW, font.size(l).width);
-    const int left = margin + (yLabel.empty() ? 0 : labelH) + yTickW + 2 * tickLen;
-    const int right = widthPx - margin - (legendW > 0 ? legendW + margin : 0);
-    const int plotW = right - left;
-    if (plotW < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
-    Axis xa;
-    const int xTarget = std::max(2, plotW / int(90 * sc));
-    if (logX)
-    {
-        const AxisTicks t = logAxisTicks(std::pow(10.0, x0), std::pow(10.0, x1), xTarget);
-        xa.lo = std::log10(t.lo);
-        xa.hi = std::log10(t.hi);
-        for (double v : t.at) xa.ticks.push_back(std::log10(v));
-        xa.labels = t.labels;
-    }
-    else
-        xa = makeAxis(x0, x1, xTarget, false);
-
-    cv::Mat img(heightPx, widthPx, CV_8UC3, kWhite);
-    const cv::Rect area(left, top, plotW, plotH);
-    const auto px = [&](double x) { return left + (x - xa.lo) / (xa.hi - xa.lo) * plotW; };
-    const auto py = [&](double y) { return bottom - (y - ya.lo) / (ya.hi - ya.lo) * plotH; };
+    if (!rows.empty() && rows.back().series == SIZE_MAX && bands == 0 && !anyBar)
+        rows.pop_back();  // no band drawn after all
 
     for (double t : xa.ticks)
         cv::line(img, fixedPoint(px(t), top), fixedPoint(px(t), bottom), kGrid, 1, cv::LINE_AA,
@@ -897,6 +1035,54 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     for (double t : ya.ticks)
         cv::line(img, fixedPoint(left, py(t)), fixedPoint(right, py(t)), kGrid, 1, cv::LINE_AA,
                  kShift);
+
+    // Isolated points (a method's single result) that would cover each other, close in x with
+    // overlapping bars, are moved apart sideways, a marker width each, around where they were.
+    std::map<std::pair<size_t, size_t>, double> dodge;  // (series, index) -> dx [px]
+    {
+        struct Point
+        {
+            size_t k, i;
+            double x, lo, hi;  // [px]
+        };
+        std::vector<Point> pts;
+        for (size_t k = 0; k < series.size(); k++)
+        {
+            if (!looks[k].isolated) continue;
+            const Series& s = series[k];
+            for (const auto& [b, e] : looks[k].curve)
+            {
+                const bool bar =
+                    !s.low.empty() && std::isfinite(s.low[b]) && std::isfinite(s.high[b]);
+                const double y = py(s.mean[b]);
+                pts.push_back({k, b, px(xOf(s, b)),
+                               std::min(y, bar ? py(s.high[b]) : y) - isolatedR,
+                               std::max(y, bar ? py(s.low[b]) : y) + isolatedR});
+            }
+        }
+        std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
+        const double gap = 2 * isolatedR + 2 * sc;
+        for (size_t g = 0; g < pts.size();)
+        {
+            size_t h = g + 1;  // the group: each close to the one before and overlapping it
+            while (h < pts.size() && pts[h].x - pts[h - 1].x < gap && pts[h].lo < pts[h - 1].hi &&
+                   pts[h - 1].lo < pts[h].hi)
+                h++;
+            double mean = 0;
+            for (size_t j = g; j < h; j++) mean += pts[j].x;
+            mean /= double(h - g);
+            for (size_t j = g; j < h; j++)
+                dodge[{pts[j].k, pts[j].i}] =
+                    h - g == 1 ? 0
+                               : mean + gap * (double(j - g) - 0.5 * double(h - g - 1)) - pts[j].x;
+            g = h;
+        }
+    }
+    const auto shifted = [&](size_t k, size_t i)
+    {
+        const auto it = dodge.find({k, i});
+        return it == dodge.end() ? 0.0 : it->second;
+    };
 
     // Data, clipped to the plot frame (drawn into the plot area only).
     cv::Mat roi = img(area);
@@ -928,8 +1114,7 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         const Series& s = series[k];
         const Look& l = looks[k];
         const cv::Scalar c = bgr(seriesColour(k));
-        // Dense curves (more points than half the plot's pixels) thinner, so that they stay lines.
-        const int w = l.points > size_t(plotW / 2) ? std::max(1, int(std::lround(sc))) : lineW;
+        const int w = lineW;
         for (const auto& [b, e] : l.curve)
         {
             std::vector<cv::Point> pts;
@@ -941,7 +1126,9 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             if (e - b != 1 || !l.isolated || !std::isfinite(s.mean[b])) continue;
             const double x = xOf(s, b);
             const int cap = fixedLength(3.5 * sc);
-            const cv::Point hi = at(x, s.high[b]), lo = at(x, s.low[b]);
+            const cv::Point dx(fixedLength(std::abs(shifted(k, b))) * (shifted(k, b) < 0 ? -1 : 1),
+                               0);
+            const cv::Point hi = at(x, s.high[b]) + dx, lo = at(x, s.low[b]) + dx;
             const int t = std::max(1, int(std::lround(1.5 * sc)));
             cv::line(roi, lo, hi, c, t, cv::LINE_AA, kShift);
             cv::line(roi, hi - cv::Point(cap, 0), hi + cv::Point(cap, 0), c, t, cv::LINE_AA,
@@ -952,7 +1139,8 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         for (const auto& [b, e] : l.curve)
             for (size_t i = b; i < e; i++)
             {
-                const cv::Point p = at(xOf(s, i), s.mean[i]);
+                const cv::Point p =
+                    fixedPoint(px(xOf(s, i)) - left + shifted(k, i), py(s.mean[i]) - top);
                 if (l.marked || l.isolated)
                 {
                     const double r = l.isolated ? isolatedR : markerR;
@@ -974,8 +1162,9 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             const std::string t = ascii(s.pointLabels[i]);
             const cv::Size ts = smallFont.size(t);
             const double gap = markerR + 3 * sc;
-            double x = px(xOf(s, i)) - left + gap;
-            if (x + ts.width > plotW - 2) x = px(xOf(s, i)) - left - gap - ts.width;
+            const double at = px(xOf(s, i)) - left + shifted(k, i);
+            double x = at + gap;
+            if (x + ts.width > plotW - 2) x = at - gap - ts.width;
             const double y = py(s.mean[i]) - top - gap;
             smallFont.put(roi, t, int(std::lround(x)),
                           int(std::lround(std::max(y, double(ts.height + 2)))),

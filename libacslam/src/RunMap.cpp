@@ -95,9 +95,16 @@ MapFigure assemble(const FigureParts& p, const RunInputs& in, const std::string&
 
 MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::string& title)
 {
-    return assemble(
-        {r.steps, r.groundTruth, r.trueLandmarks, r.finalParticles, r.landmarks, r.note}, in,
-        title);
+    MapFigure f =
+        assemble({r.steps, r.groundTruth, r.trueLandmarks, r.finalParticles, r.landmarks, r.note},
+                 in, title);
+    // What the estimated path is, by method.
+    f.estimatedPathLabel =
+        r.config.run.method == Method::MRPT_EKF               ? "estimated path (EKF mean)"
+        : r.config.run.method == Method::MRPT_RBPF            ? "estimated path (weighted mean)"
+        : r.config.run.estimate == PoseEstimate::WeightedMean ? "estimated path (weighted mean)"
+                                                              : "estimated path (best particle)";
+    return f;
 }
 
 MapFigure mapFigureOf(const StepView& v, const RunInputs& in, const std::string& title)

@@ -71,7 +71,9 @@ struct MapFigure
     /** True robot path, a pink line (may be empty); a NaN pose (a step without truth) breaks
      * it. */
     std::vector<TPose2D> truePath;
-    std::vector<TPose2D> estimatedPath;  //!< best particle's estimate per step, gray points
+    /** Best particle's estimate per step: gray points, or a thin gray line where the points
+     * would overlap (long runs). */
+    std::vector<TPose2D> estimatedPath;
     std::string estimatedPathLabel = "estimated path (best particle)";  //!< its legend text
     std::vector<TPose2D> particles;  //!< particle poses at the last step (may be empty)
     TPose2D robot;  //!< true pose at the last step (the estimate when there is no truth)
@@ -103,7 +105,7 @@ struct MapView
     double minX = 0, maxY = 0;  //!< world coordinates of the map area's top-left corner [m]
     double pxPerMetre = 1;      //!< scale [px/m]
     /** True landmarks outside the map area (mapFrame() leaves them out); drawMapFigure says
-     * how many in a corner note. */
+     * how many in a note under the map's lower left corner (heightPx has a row for it). */
     size_t trueLandmarksOutside = 0;
 
     /** Image coordinates (column, row) [px] of world point (x, y) [m]. */
@@ -121,11 +123,11 @@ MapView mapView(const MapFigure& f, int widthPx = 900);
 
 /** Draws `f` (Fig. 2) into a PNG `widthPx` wide (height from mapView): rays, true landmarks,
  * true path, estimated path, estimated landmarks (95 % ellipses, at least 4 px), robot (with a
- * heading tick), particles, in that order, clipped to the map area; in its lower left corner,
- * when some true landmarks lie outside it, how many ("12 of 134 true landmarks outside the
- * frame"); the title above; right of the map, outside it, a legend of the symbols present
- * with counts, a scale bar (1, 2, 5 x 10^k m) and the note. Throws std::runtime_error naming
- * the file if it cannot be written (folders are not created). */
+ * heading tick), particles, in that order, clipped to the map area; under its lower left
+ * corner, when some true landmarks lie outside it, how many ("12 of 134 true landmarks
+ * outside the frame"); the title above; right of the map, outside it, a legend of the symbols
+ * present with counts, a scale bar (1, 2, 5 x 10^k m) and the note. Throws std::runtime_error
+ * naming the file if it cannot be written (folders are not created). */
 void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx = 900);
 
 /** One curve of a line plot, e.g. a method's mean over seeds per step with a band. */
@@ -173,15 +175,26 @@ AxisTicks logAxisTicks(double lo, double hi, int target = 6);
  * (1, 2, 5 x 10^k; on a log axis, logAxisTicks()) and numbers, light grid, axis labels, the
  * bands shaded under the curves (alpha 0.2, fainter as more bands overlap), and a legend to
  * the right of the plot area, so that it never hides data. Curves and bands are clipped to
- * the plot frame. The y axis starts at 0 when all values are >= 0 and the smallest is below
- * half the largest. A NaN in x or mean breaks the curve, a NaN in low or high breaks the
- * band; on a log axis so does x <= 0. A series of few points (at most 30) marks each point;
- * an isolated point (one between two gaps) is a marker with its band as an error bar. Series
- * 10 to 19 are dashed, from 20 on dotted (the colours repeat). Throws std::invalid_argument
- * when a series' sizes disagree and std::runtime_error naming the file if it cannot be
- * written. */
+ * the plot frame. A linear y axis starts at 0 when all values are >= 0 and the smallest is
+ * below half the largest. A NaN in x or mean breaks the curve, a NaN in low or high breaks
+ * the band; on a log axis so do values <= 0 (a band edge <= 0 runs off the bottom).
+ *
+ * A series of few points (at most 30) marks each point, with its pointLabels beside them; a
+ * series of isolated points (e.g. a method's single result) is drawn as markers with their
+ * band as error bars, moved apart sideways (a marker width each) where they would cover each
+ * other; a point between two gaps of a curve is a dot. A series of more points than half the
+ * image's width in pixels (e.g. the particle count of every step of a long run) is drawn
+ * binned, about three pixel columns per bin of equal counts of consecutive points: each
+ * bin's mean, with the lowest and highest of its band (without a band: of its points) shaded
+ * ("min..max per 3 pixel columns"), so that a series that jumps from step to step stays a
+ * line instead of filling an area. Series 10 to 19 are dashed, from 20 on dotted (the
+ * colours repeat).
+ *
+ * Throws std::invalid_argument when a series' sizes disagree and std::runtime_error naming
+ * the file if it cannot be written. */
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
                   const std::vector<Series>& series, const std::string& pngPath, int widthPx = 900,
-                  int heightPx = 500, AxisScale xScale = AxisScale::Linear);
+                  int heightPx = 500, AxisScale xScale = AxisScale::Linear,
+                  AxisScale yScale = AxisScale::Linear);
 
 }  // namespace acslam
