@@ -17,7 +17,6 @@
 #include <X11/Xlib.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
