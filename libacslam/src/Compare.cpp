@@ -16,6 +16,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -255,7 +256,8 @@ void saveMapFigure(const MapFigure& f, const std::string& path)
     std::ofstream o(path);
     if (!o) throw std::runtime_error(path + ": cannot write");
     o.precision(9);
-    o << "title " << f.title << "\nnote " << f.note << "\n";
+    o << "title " << f.title << "\nnote " << f.note << "\npath_label " << f.estimatedPathLabel
+      << "\n";
     o << "robot " << f.robot.x << " " << f.robot.y << " " << f.robot.phi << "\n";
     for (const auto& p : f.truePath) o << "T " << p.x << " " << p.y << " " << p.phi << "\n";
     for (const auto& p : f.estimatedPath) o << "E " << p.x << " " << p.y << " " << p.phi << "\n";
@@ -278,12 +280,28 @@ MapFigure loadMapFigure(const std::string& path)
         const auto sp = line.find(' ');
         const std::string key = line.substr(0, sp);
         const std::string rest = sp == std::string::npos ? "" : line.substr(sp + 1);
-        std::istringstream s(rest);
+        // Numbers as written by operator<< (std::strtod also reads its "nan": gaps in a path).
+        struct Numbers
+        {
+            const char* p;
+            bool ok = true;
+            Numbers& operator>>(double& v)
+            {
+                char* end = nullptr;
+                v = std::strtod(p, &end);
+                ok = ok && end != p;
+                p = end;
+                return *this;
+            }
+            explicit operator bool() const { return ok; }
+        } s{rest.c_str()};
         double a = 0, b = 0, c = 0, d = 0, e = 0;
         if (key == "title")
             f.title = rest;
         else if (key == "note")
             f.note = rest;
+        else if (key == "path_label")
+            f.estimatedPathLabel = rest;
         else if (key == "robot" && (s >> a >> b >> c))
             f.robot = {a, b, c};
         else if ((key == "T" || key == "E" || key == "P") && (s >> a >> b >> c))
@@ -724,8 +742,9 @@ std::string fixed(double x, const char* fmt = "%.3f")
 }
 
 /** The accuracy-against-CPU figure's series for one dataset: one curve per algorithm run at
- * several fixed counts (NAME@N, in increasing CPU), one point per other method; at the mean
- * filter CPU (log10) the mean position RMSE, and +-1 std over the seeds as the band. */
+ * several fixed counts (NAME@N, in increasing CPU, each point labelled with its N), one point
+ * per other method; at the mean filter CPU [s] (a log axis) the mean position RMSE, and +-1
+ * std over the seeds as the band. */
 std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::string, Stat>>& byMethod,
                                        const std::vector<std::string>& methods)
 {
@@ -751,20 +770,16 @@ std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::strin
             { return byMethod[a]["filter_cpu_s"].mean() < byMethod[b]["filter_cpu_s"].mean(); });
         Series s;
         s.label = f;
-        if (ms.size() > 1)
-        {
-            s.label += " (N =";
-            for (const auto& m : ms) s.label += " " + m.substr(m.find('@') + 1);
-            s.label += ")";
-        }
+        if (ms.size() > 1) s.label += ", N at the points";
         for (const auto& m : ms)
         {
             auto& st = byMethod[m];
             const double rmse = st["position_rmse_m"].mean(), sd = st["position_rmse_m"].stdev();
-            s.x.push_back(std::log10(st["filter_cpu_s"].mean()));
+            s.x.push_back(st["filter_cpu_s"].mean());
             s.mean.push_back(rmse);
             s.low.push_back(rmse - sd);
             s.high.push_back(rmse + sd);
+            if (ms.size() > 1) s.pointLabels.push_back(m.substr(m.find('@') + 1));
         }
         s.bandLabel = "+-1 std over seeds";
         out.push_back(s);
@@ -969,12 +984,27 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
         if (!counts.empty())
             drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles",
                          counts, outDir + "/fig_particles_" + fileSafe(d) + ".png");
-        drawLinePlot("Localization error per step, " + d, "step", "position error [m]", err,
-                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png");
+        // One method far worse than another (e.g. MRPT's RBPF on odometry only: 100 m where
+        // the others stay within metres) would squash the others on a linear axis: log then.
+        double lowestPeak = std::numeric_limits<double>::infinity(), highestPeak = 0;
+        for (const auto& s : err)
+        {
+            double peak = 0;
+            for (double v : s.mean)
+                if (std::isfinite(v)) peak = std::max(peak, v);
+            if (peak > 0) lowestPeak = std::min(lowestPeak, peak);
+            highestPeak = std::max(highestPeak, peak);
+        }
+        const bool logError = highestPeak > 10 * lowestPeak;
+        drawLinePlot("Localization error per step, " + d, "step",
+                     logError ? "position error [m], log scale" : "position error [m]", err,
+                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png", 900, 500,
+                     AxisScale::Linear, logError ? AxisScale::Log : AxisScale::Linear);
         drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
-                     "filter CPU of a run [s], log10 scale", "position RMSE [m]",
+                     "filter CPU of a run [s], log scale", "position RMSE [m]",
                      accuracyAgainstCpu(stats[d], methods),
-                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png");
+                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png", 900, 500,
+                     AxisScale::Log);
         for (const auto& m : methods)
             for (const auto& dir : inputDirs)
             {
