@@ -227,6 +227,24 @@ TEST_CASE("map figure: requested width, equal scale, symbols drawn where they ar
     CHECK(readPng(png).cols == 600);
 }
 
+TEST_CASE("map figure: where loops closed is marked, and counted in the legend", "[figures]")
+{
+    const std::string png = tempDir("fig_map_closures") + "/map.png";
+    MapFigure f = sampleMap();
+    drawMapFigure(f, png);
+    CHECK(countInk(readPng(png), colours::kLoopClosure) == 0);
+    const TPose2D& at = f.estimatedPath[f.estimatedPath.size() / 3];
+    f.loopClosures = {{at.x, at.y}};
+    drawMapFigure(f, png);
+    const cv::Mat img = readPng(png);
+    const MapView v = mapView(f);
+    const Vector2 c = v.toPixel(at.x, at.y);
+    // The diamond's corners lie 7 px (at this width) from the point.
+    CHECK(colourNear(img, c + Vector2(7, 0), colours::kLoopClosure, 2));
+    CHECK(colourNear(img, c - Vector2(0, 7), colours::kLoopClosure, 2));
+    CHECK(countInk(img, colours::kLoopClosure) > 40);  // the diamond and its legend swatch
+}
+
 TEST_CASE("map figure: no truth, no particles, no landmarks, non-finite points still draw",
           "[figures]")
 {

@@ -245,7 +245,8 @@ enum class Symbol
     Robot,
     TrueLandmark,
     EstimatedLandmark,
-    SensorRay
+    SensorRay,
+    LoopClosure
 };
 
 struct LegendRow
@@ -271,6 +272,8 @@ std::vector<LegendRow> legendRows(const MapFigure& f)
                         "est. landmarks" + n(f.estimatedLandmarks.size()) + ", 95 %"});
     if (!f.sensorRays.empty())
         rows.push_back({Symbol::SensorRay, "sensor rays" + n(f.sensorRays.size())});
+    if (!f.loopClosures.empty())
+        rows.push_back({Symbol::LoopClosure, "loop closed" + n(f.loopClosures.size())});
     return rows;
 }
 
@@ -381,6 +384,16 @@ void drawSymbol(cv::Mat& img, Symbol sym, const Vector2& c, const MapStyle& st, 
                         360, bgr(colours::kEstimatedLandmark), thin, cv::LINE_AA, kShift);
             cv::circle(img, fixedPoint(c), fixedLength(st.px(1.5)),
                        bgr(colours::kEstimatedLandmark), cv::FILLED, cv::LINE_AA, kShift);
+            break;
+        }
+        case Symbol::LoopClosure:
+        {
+            const double r = st.px(7);
+            const std::vector<cv::Point> diamond = {
+                fixedPoint(c + Vector2(0, -r)), fixedPoint(c + Vector2(r, 0)),
+                fixedPoint(c + Vector2(0, r)), fixedPoint(c + Vector2(-r, 0))};
+            cv::polylines(img, diamond, true, bgr(colours::kLoopClosure), thick, cv::LINE_AA,
+                          kShift);
             break;
         }
         case Symbol::TruePath:
@@ -581,6 +594,8 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
             drawSymbol(map, Symbol::EstimatedLandmark, px(lm.mean.x(), lm.mean.y()), st, 0,
                        e.major * v.pxPerMetre, e.minor * v.pxPerMetre, -e.angle * 180 / M_PI);
         }
+        for (const auto& p : f.loopClosures)
+            if (finite(p.x(), p.y())) drawSymbol(map, Symbol::LoopClosure, px(p.x(), p.y()), st);
         if (robotOk) drawSymbol(map, Symbol::Robot, robot, st, f.robot.phi);
         for (const auto& p : f.particles)
             if (finite(p.x, p.y)) drawSymbol(map, Symbol::Particle, px(p.x, p.y), st);

@@ -80,7 +80,11 @@ MapFigure assemble(const FigureParts& p, const RunInputs& in, const std::string&
     for (size_t k = 0; k < std::min(done, p.truth.size()); k++)
         f.truePath.push_back(p.truth[k] ? *p.truth[k] : TPose2D{nan, nan, nan});
     while (!f.truePath.empty() && !std::isfinite(f.truePath.back().x)) f.truePath.pop_back();
-    for (const auto& s : p.records) f.estimatedPath.push_back(s.pose);
+    for (const auto& s : p.records)
+    {
+        f.estimatedPath.push_back(s.pose);
+        if (s.closures.accepted > 0) f.loopClosures.emplace_back(s.pose.x, s.pose.y);
+    }
     f.particles = p.particles;
     const bool haveTruth = p.truth.size() >= done && p.truth[done - 1];
     f.robot = haveTruth ? *p.truth[done - 1] : p.records.back().pose;
@@ -281,6 +285,16 @@ COpenGLScene::Ptr mapScene(const MapFigure& f)
         set->insert(means);
         onLayer(*set, 5);
         scene->insert(set);
+    }
+    if (!f.loopClosures.empty())
+    {
+        auto points = CPointCloud::Create();
+        for (const auto& p : f.loopClosures)
+            if (finite(p.x(), p.y())) points->insertPoint(p.x(), p.y(), 0);
+        points->setPointSize(12);
+        paint(*points, colours::kLoopClosure, names::kLoopClosures);
+        onLayer(*points, 6);
+        scene->insert(points);
     }
     if (!f.particles.empty())
     {

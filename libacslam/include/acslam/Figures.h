@@ -37,6 +37,7 @@ inline constexpr Rgb kTrueLandmarkRing{150, 90, 40};   //!< ... in a brown circl
 inline constexpr Rgb kEstimatedLandmark{220, 20, 20};  //!< red 95 % ellipse
 inline constexpr Rgb kSensorRay{110, 160, 240};        //!< light blue lines
 inline constexpr Rgb kNote{190, 20, 20};               //!< the note's text
+inline constexpr Rgb kLoopClosure{255, 127, 14};       //!< orange diamond
 }  // namespace colours
 
 /** The colour of series `i` in drawLinePlot: the 10 distinct colours of Tableau 10, then
@@ -82,6 +83,8 @@ struct MapFigure
     /** End points [m] of the last step's rays (laser hits or landmark measurements), drawn as
      * lines from `robot`. */
     std::vector<Vector2> sensorRays;
+    /** Where loops closed: the estimate [m] at each step in which a particle closed one. */
+    std::vector<Vector2> loopClosures;
     std::string note;  //!< e.g. "odometry only", drawn under the legend (word-wrapped) if set
 };
 

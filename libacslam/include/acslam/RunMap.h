@@ -46,6 +46,8 @@ inline constexpr const char* kParticles = "particles";  //!< CPointCloud, one pe
  * stays 1 % of the scene. */
 inline constexpr const char* kRobot = "robot";
 inline constexpr const char* kSensorRays = "sensor_rays";  //!< CSetOfLines
+/** CPointCloud: the estimate at each step in which a particle closed a loop. */
+inline constexpr const char* kLoopClosures = "loop_closures";
 }  // namespace scene_objects
 
 /** The content of `f` as an MRPT scene (Fig. 2's colours; see scene_objects), in the z = 0
