@@ -11,10 +11,10 @@
  * Usage: acslam_bench [--part scaling|datasets|paper|all] [--M 10,20,100,1000]
  *                     [--N 100,1000,10000] [--repeat 3] [--quick]
  */
-#include <acslam/FastSlamPdf.h>
-#include <acslam/SharedLandmarkMap.h>
-#include <acslam/Simulator.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/filter/FastSlamPdf.h>
+#include <acslam/filter/SharedLandmarkMap.h>
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/obs/CObservationBearingRange.h>

@@ -4,7 +4,7 @@
  */
 #pragma once
 
-#include <acslam/RawlogReader.h>
+#include <acslam/data/RawlogReader.h>
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservationBearingRange.h>

@@ -4,8 +4,8 @@
  * odometry against GPS, range-noise growth, odometry delay), errors through the CLI, and the
  * prototype's figures on the real datasets when present.
  */
-#include <acslam/Calibration.h>
-#include <acslam/SlamApp.h>
+#include <acslam/app/SlamApp.h>
+#include <acslam/data/Calibration.h>
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
  * @brief acslam-cli as a user meets it: each command's --help, `run` without an INI, and its
  * one-line errors for missing or corrupt files.
  */
-#include <acslam/SlamApp.h>
-#include <acslam/SlamRun.h>
+#include <acslam/app/SlamApp.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <mrpt/system/filesystem.h>

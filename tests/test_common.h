@@ -11,7 +11,7 @@
 #include <catch2/catch.hpp>  // Catch2 v2 (Debian 12)
 #endif
 
-#include <acslam/SlamApp.h>
+#include <acslam/app/SlamApp.h>
 #include <mrpt/system/filesystem.h>
 
 #include <cstdlib>

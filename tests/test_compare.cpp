@@ -3,7 +3,7 @@
  * @brief acslam-cli compare and merge on a tiny simulated dataset: every row and file, shards
  * merged equal the whole run, and bad comparison INIs.
  */
-#include <acslam/Compare.h>
+#include <acslam/evaluation/Compare.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 

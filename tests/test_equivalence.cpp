@@ -11,9 +11,9 @@
  * so any difference is a bug, not rounding. Regenerate only on purpose:
  * ACSLAM_UPDATE_GOLDEN=1 acslam_tests "golden*", then review the diff.
  */
-#include <acslam/RawlogReader.h>
-#include <acslam/SharedLandmarkMap.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/RawlogReader.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/filter/SharedLandmarkMap.h>
 
 #include <array>
 #include <cmath>

@@ -3,7 +3,7 @@
  * @brief The PNG figures: confidence ellipses in closed form, what the map and the line plots
  * draw (read back with cv::imread), degenerate inputs and unwritable paths.
  */
-#include <acslam/Figures.h>
+#include <acslam/evaluation/Figures.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>

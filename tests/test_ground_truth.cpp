@@ -2,9 +2,9 @@
 /** @file test_ground_truth.cpp
  * @brief Ground truth matched by time, SE(2) alignment, and run's use of TUM ground truth.
  */
-#include <acslam/GroundTruth.h>
-#include <acslam/Simulator.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/GroundTruth.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 

@@ -3,8 +3,8 @@
  * @brief Victoria Park and MRCLAM importers: odometry integration against closed forms, barcode
  * mapping and filtering, errors naming file and line, and the real datasets when present.
  */
-#include <acslam/Importers.h>
-#include <acslam/RawlogReader.h>
+#include <acslam/data/Importers.h>
+#include <acslam/data/RawlogReader.h>
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/poses/CPosePDF.h>
 #include <unistd.h>

@@ -3,7 +3,7 @@
  * @brief Landmark EKF update (eq. 6), initialization (eq. 7) and pose correction (eq. 5)
  * against hand-computed values.
  */
-#include <acslam/LandmarkEKF.h>
+#include <acslam/filter/LandmarkEKF.h>
 
 #include <mrpt/random/RandomGenerators.h>
 

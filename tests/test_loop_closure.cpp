@@ -4,11 +4,11 @@
  * compatibility search, the relaxation and merging of a closure, and loop closure in the filter
  * on the bundled long-loop dataset.
  */
-#include <acslam/JointCompatibility.h>
-#include <acslam/LoopClosure.h>
-#include <acslam/RawlogReader.h>
-#include <acslam/SharedPath.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/RawlogReader.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/filter/JointCompatibility.h>
+#include <acslam/filter/LoopClosure.h>
+#include <acslam/filter/SharedPath.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/random/RandomGenerators.h>
 

@@ -4,11 +4,11 @@
  * NEES, peak memory), particle pose covariances, and MRPT's grid-map RBPF-SLAM and EKF-SLAM
  * covariances on a small simulated room.
  */
-#include <acslam/FastSlamPdf.h>
-#include <acslam/Metrics.h>
-#include <acslam/MrptBaselines.h>
-#include <acslam/Simulator.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/Metrics.h>
+#include <acslam/evaluation/MrptBaselines.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/filter/FastSlamPdf.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/random/RandomGenerators.h>
 

@@ -3,7 +3,7 @@
  * @brief INI options: round trip, every ini/ file loads, misspelled keys and impossible values
  * are errors that name the key.
  */
-#include <acslam/SlamRun.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/system/filesystem.h>

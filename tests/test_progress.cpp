@@ -3,8 +3,8 @@
  * @brief The progress line (quiet off a terminal and during the first second, then an ETA),
  * and a run stopped by its step observer: incomplete, evaluated over the steps it did.
  */
-#include <acslam/ProgressLine.h>
-#include <acslam/SlamRun.h>
+#include <acslam/app/ProgressLine.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <sstream>

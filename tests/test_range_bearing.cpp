@@ -2,7 +2,7 @@
 /** @file test_range_bearing.cpp
  * @brief g, g^-1 and their Jacobians against finite differences.
  */
-#include <acslam/range_bearing.h>
+#include <acslam/filter/range_bearing.h>
 
 #include <Eigen/LU>
 #include <cmath>

@@ -2,7 +2,7 @@
 /** @file test_rawlog.cpp
  * @brief Rawlog layouts give the same steps; bad rawlogs give errors naming file and entry.
  */
-#include <acslam/RawlogReader.h>
+#include <acslam/data/RawlogReader.h>
 #include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPosePDF.h>
 

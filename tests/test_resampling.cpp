@@ -3,8 +3,8 @@
  * @brief ESS (eq. 9-10), the ESS-to-count rule, tournament selection and resampling to a new
  * particle count through FastSlamPdf.
  */
-#include <acslam/FastSlamPdf.h>
-#include <acslam/Resampling.h>
+#include <acslam/filter/FastSlamPdf.h>
+#include <acslam/filter/Resampling.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <algorithm>

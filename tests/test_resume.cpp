@@ -4,8 +4,8 @@
  * job and a line cut short are dropped, and the result equals an uninterrupted comparison; a
  * different comparison, --restart or an interrupt request.
  */
-#include <acslam/Compare.h>
-#include <acslam/Interrupt.h>
+#include <acslam/evaluation/Compare.h>
+#include <acslam/evaluation/Interrupt.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <filesystem>

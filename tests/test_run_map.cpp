@@ -3,9 +3,9 @@
  * @brief map.png and map.3Dscene of a run: the scene read back with MRPT holds every object
  * of Fig. 2, with one ellipse per landmark and one point per particle and true landmark.
  */
-#include <acslam/GroundTruth.h>
-#include <acslam/RunMap.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/GroundTruth.h>
+#include <acslam/evaluation/RunMap.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/opengl/CPointCloud.h>

@@ -3,11 +3,11 @@
  * @brief The simulator: ray geometry against closed forms, zero-noise observations against
  * the measurement model, the written rawlog read back by MRPT's CRawlog, options and errors.
  */
-#include <acslam/GroundTruth.h>
-#include <acslam/RawlogReader.h>
-#include <acslam/Simulator.h>
-#include <acslam/SlamRun.h>
-#include <acslam/Soak.h>
+#include <acslam/data/GroundTruth.h>
+#include <acslam/data/RawlogReader.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/evaluation/Soak.h>
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CRawlog.h>

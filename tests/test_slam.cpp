@@ -3,10 +3,10 @@
  * @brief End to end on MRPT's kf-slam demo against MRPT's EKF-SLAM run in-process, known
  * association, determinism, and acslam-cli's outputs and errors.
  */
-#include <acslam/GroundTruth.h>
-#include <acslam/MrptBaselines.h>
-#include <acslam/SlamApp.h>
-#include <acslam/SlamRun.h>
+#include <acslam/app/SlamApp.h>
+#include <acslam/data/GroundTruth.h>
+#include <acslam/evaluation/MrptBaselines.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <cmath>

@@ -2,7 +2,7 @@
 /** @file main.cpp
  * @brief acslam-cli: replay rawlogs with FastSLAM 1.0/2.0, CESLAM and ACSLAM.
  */
-#include <acslam/SlamApp.h>
+#include <acslam/app/SlamApp.h>
 
 #include <iostream>
 

@@ -7,9 +7,9 @@
  * Usage: replay_kf_slam_demo RAWLOG GROUND_TRUTH_ROBOT_PATH; exit code 0 when the map has the
  * demo's 70 landmarks and the final position is within 5 cm of the truth.
  */
-#include <acslam/FastSlamPdf.h>
-#include <acslam/GroundTruth.h>
-#include <acslam/RawlogReader.h>
+#include <acslam/data/GroundTruth.h>
+#include <acslam/data/RawlogReader.h>
+#include <acslam/filter/FastSlamPdf.h>
 #include <mrpt/bayes/CParticleFilter.h>
 
 #include <cmath>

@@ -5,7 +5,7 @@
  */
 #pragma once
 
-#include <acslam/FastSlamPdf.h>
+#include <acslam/filter/FastSlamPdf.h>
 #include <mrpt/bayes/CParticleFilter.h>
 
 #include <cmath>

@@ -11,7 +11,7 @@
  * not, each particle pose must be finite (fuzz_common.h traps otherwise). The first exception
  * ends the input, as it ends a run.
  */
-#include <acslam/FastSlamPdf.h>
+#include <acslam/filter/FastSlamPdf.h>
 #include <fuzzer/FuzzedDataProvider.h>
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/config/CConfigFileMemory.h>

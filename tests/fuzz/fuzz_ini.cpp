@@ -5,9 +5,9 @@
  * ([Simulator]; a short simulation is run when its size is bounded) and as a comparison
  * ([Compare]). Each must succeed or throw a std::exception.
  */
-#include <acslam/Compare.h>
-#include <acslam/Simulator.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/Compare.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <algorithm>

@@ -5,8 +5,8 @@
  * kMaxSteps steps, which must also end in poses or an exception. Anything else (a crash, a
  * sanitizer report, a leak, a hang, a non-finite pose) is a finding.
  */
-#include <acslam/RawlogReader.h>
-#include <acslam/SlamRun.h>
+#include <acslam/data/RawlogReader.h>
+#include <acslam/evaluation/SlamRun.h>
 #include <unistd.h>
 
 #include <cstddef>

@@ -1,0 +1,324 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file LiveView.cpp
+ * @brief The live view: MRPT's 3D window fed with mapScene() of the run's state.
+ *
+ * Threads: MRPT runs the window in its own wxWidgets thread, which renders the window's scene
+ * while holding the scene's lock. The filter's thread builds each frame's scene and leaves it
+ * in a slot; a function posted to the GUI thread swaps it in. So the filter never waits for a
+ * render, every OpenGL object is created and released by the GUI thread, and a frame that was
+ * never shown is simply dropped.
+ */
+#include <acslam/app/LiveView.h>
+#include <acslam/evaluation/Interrupt.h>
+#include <acslam/evaluation/RunMap.h>
+#include <mrpt/gui/CDisplayWindow3D.h>
+#include <mrpt/opengl/COpenGLViewport.h>
+
+#include <X11/Xlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace acslam
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+constexpr auto kPoll = std::chrono::milliseconds(10);  //!< polling while waiting
+/** A redraw is skipped unless this many times the last one's cost has passed since it: drawing
+ * takes at most a quarter of the run's time. */
+constexpr double kDrawShare = 3.0;
+
+/** The camera the view last set, to notice when the user moved it. */
+struct Camera
+{
+    float x = 0, y = 0, zoom = 1, azimuth = -90, elevation = 90;
+    bool near(const Camera& o) const
+    {
+        const auto close = [](float a, float b)
+        { return std::abs(a - b) <= 1e-3f * (1 + std::abs(a)); };
+        return close(x, o.x) && close(y, o.y) && close(zoom, o.zoom) && close(azimuth, o.azimuth) &&
+               close(elevation, o.elevation);
+    }
+};
+
+/** Waits until done() or `seconds` have passed; returns done(). */
+template <class Done>
+bool waitFor(Done done, double seconds)
+{
+    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+    while (!done())
+    {
+        if (Clock::now() >= until) return false;
+        std::this_thread::sleep_for(kPoll);
+    }
+    return true;
+}
+}  // namespace
+
+struct LiveView::Impl
+{
+    const RunInputs& inputs;
+    std::string title;
+    LiveViewOptions options;
+    mrpt::gui::CDisplayWindow3D::Ptr window;
+    bool paused = false;
+    bool follow = true;  //!< the camera frames the run at each redraw
+    bool wasClosed = false;
+    Camera camera;  //!< as last set (follow)
+    bool cameraSet = false;
+    Clock::time_point lastEnd{};  //!< when the last redraw ended
+    double lastCost = 0;          //!< what it cost [s]
+
+    std::mutex slotMutex;
+    mrpt::opengl::COpenGLScene::Ptr pending;  //!< built, not yet swapped in (slotMutex)
+    bool posted = false;  //!< a swap is posted to the GUI thread and has not run (slotMutex)
+
+    Impl(const RunInputs& in, const std::string& t, const LiveViewOptions& o)
+        : inputs(in), title(t), options(o)
+    {
+    }
+
+    ~Impl()
+    {
+        if (!window) return;
+        showLastFrame();
+        // A swap posted just before the window closed may still run: it uses this object.
+        waitFor([&] { return !isPosted(); }, 1.0);
+        window.reset();
+    }
+
+    bool open()
+    {
+        if (!wasClosed && !window->isOpen()) wasClosed = true;
+        return !wasClosed;
+    }
+
+    bool isPosted()
+    {
+        std::lock_guard<std::mutex> lock(slotMutex);
+        return posted;
+    }
+
+    /** Space: pause or resume; f: follow the run again. */
+    void handleKeys()
+    {
+        while (window->keyHit())
+        {
+            const int key = window->getPushedKey();
+            if (key == ' ')
+                paused = !paused;
+            else if (key == 'f' || key == 'F')
+                follow = true, cameraSet = false;
+        }
+    }
+
+    /** The camera, looking down on the frame of `f` (the frame map.png draws), unless the user
+     * moved it since it was last set. */
+    void frame(const MapFigure& f)
+    {
+        Camera now;
+        float z = 0;
+        window->getCameraPointingToPoint(now.x, now.y, z);
+        now.zoom = window->getCameraZoom();
+        now.azimuth = window->getCameraAzimuthDeg();
+        now.elevation = window->getCameraElevationDeg();
+        if (follow && cameraSet && !camera.near(now)) follow = false;  // moved by the user
+        if (!follow) return;
+        cameraSet = true;
+        const MapFrame b = mapFrame(f);
+        const double fov = mrpt::DEG2RAD(std::max(1.0f, window->getFOV()));
+        const double aspect = double(options.width) / options.height;
+        const double half = std::max(0.5 * (b.maxY - b.minY), 0.5 * (b.maxX - b.minX) / aspect);
+        camera.x = float(0.5 * (b.minX + b.maxX));
+        camera.y = float(0.5 * (b.minY + b.maxY));
+        camera.zoom = float(std::max(1.0, half / std::tan(0.5 * fov)));
+        window->setCameraPointingToPoint(camera.x, camera.y, 0);
+        window->setCameraZoom(camera.zoom);
+        window->setCameraAzimuthDeg(camera.azimuth);
+        window->setCameraElevationDeg(camera.elevation);
+    }
+
+    /** GUI thread: the pending scene becomes the window's (under its lock: the render thread
+     * then releases the old one, whose OpenGL objects it holds). */
+    void swapIn()
+    {
+        mrpt::opengl::COpenGLScene::Ptr scene;
+        {
+            std::lock_guard<std::mutex> lock(slotMutex);
+            posted = false;
+            scene = std::move(pending);
+        }
+        if (!scene) return;
+        window->get3DSceneAndLock() = std::move(scene);
+        window->unlockAccess3DScene();
+        window->forceRepaint();
+    }
+
+    /** Posts a swap unless one is posted already. */
+    void post()
+    {
+        bool send = false;
+        {
+            std::lock_guard<std::mutex> lock(slotMutex);
+            if (!posted && pending) posted = send = true;
+        }
+        if (send) window->sendFunctionToRunOnGUIThread([this] { swapIn(); });
+    }
+
+    /** Builds the scene of `f` with the status lines and hands it to the window. */
+    void show(const MapFigure& f, const std::string& status, const std::string& help)
+    {
+        const auto t0 = Clock::now();
+        auto scene = mapScene(f);
+        auto view = scene->getViewport();
+        view->setCustomBackgroundColor(mrpt::img::TColorf(1, 1, 1));
+        mrpt::opengl::TFontParams font;
+        font.vfont_name = "sans";
+        font.vfont_scale = 15;
+        font.color = mrpt::img::TColorf(0.1f, 0.1f, 0.1f);
+        view->addTextMessage(10, -24, status, 0, font);
+        font.vfont_scale = 12;
+        font.color = mrpt::img::TColorf(0.35f, 0.35f, 0.35f);
+        view->addTextMessage(10, 10, help, 1, font);
+        {
+            std::lock_guard<std::mutex> lock(slotMutex);
+            pending = std::move(scene);  // a frame never shown is dropped here
+        }
+        post();
+        frame(f);
+        lastEnd = Clock::now();
+        lastCost = std::chrono::duration<double>(lastEnd - t0).count();
+    }
+
+    /** Waits (a few seconds at most) until the last frame handed over has been rendered, so
+     * that no render is pending when the window goes: MRPT's window may still paint once after
+     * its object is gone otherwise. */
+    void showLastFrame()
+    {
+        if (!open()) return;
+        window->captureImagesStart();  // each render then leaves its image: a render happened
+        waitFor(
+            [&]
+            {
+                post();
+                std::lock_guard<std::mutex> lock(slotMutex);
+                return (!posted && !pending) || !window->isOpen();
+            },
+            3.0);
+        const auto before = window->getLastWindowImagePtr();
+        window->forceRepaint();
+        waitFor([&] { return window->getLastWindowImagePtr() != before || !window->isOpen(); },
+                3.0);
+        window->captureImagesStop();
+    }
+
+    std::string help() const
+    {
+        return std::string(paused ? "PAUSED - space: resume" : "space: pause") +
+               (follow ? "" : "   f: follow the run") + "   close the window: stop the run";
+    }
+
+    void showStep(const StepView& v)
+    {
+        char status[160];
+        std::snprintf(status, sizeof(status), "step %zu / %zu   particles %zu   landmarks %zu",
+                      v.done, v.total, v.records->back().particles, v.records->back().landmarks);
+        show(mapFigureOf(v, inputs, title), status, help());
+    }
+};
+
+void LiveView::requireDisplay()
+{
+    const char* name = std::getenv("DISPLAY");
+    if (!name || !*name)
+        throw std::runtime_error(
+            "--live: no display: DISPLAY is not set (run in an X session, with ssh -X, or under "
+            "xvfb-run)");
+    Display* d = XOpenDisplay(nullptr);
+    if (!d)
+        throw std::runtime_error(std::string("--live: cannot open display '") + name +
+                                 "' (no X server answers there)");
+    XCloseDisplay(d);
+}
+
+LiveView::LiveView(const RunInputs& inputs, const std::string& title,
+                   const LiveViewOptions& options)
+    : m(std::make_unique<Impl>(inputs, title, options))
+{
+    if (options.every == 0) throw std::invalid_argument("LiveView: every must be >= 1");
+    requireDisplay();
+    m->window =
+        mrpt::gui::CDisplayWindow3D::Create("acslam: " + title, options.width, options.height);
+    // Not open at once: not created. Closed while its OpenGL context is made: by the user,
+    // whose run then stops at its first step.
+    const bool created = m->window->isOpen();
+    if (!created || (!m->window->wait_for_GL_context(10.0) && m->window->isOpen()))
+    {
+        m->window.reset();
+        throw std::runtime_error(std::string("--live: MRPT could not open its 3D window on "
+                                             "display '") +
+                                 std::getenv("DISPLAY") + "'");
+    }
+}
+
+LiveView::~LiveView() = default;
+
+bool LiveView::closed() const
+{
+    return m->wasClosed;
+}
+
+StepViewer LiveView::viewer()
+{
+    return [this](const StepView& v) { return onStep(v); };
+}
+
+bool LiveView::onStep(const StepView& v)
+{
+    if (!m->open()) return false;
+    m->handleKeys();
+    // Due every `every` steps, and at the first and last; skipped while the window has not
+    // taken the last frame yet or too soon after the last redraw, so that drawing never holds
+    // the filter up (the first and last steps and a pause are always drawn).
+    const bool always = v.done == 1 || v.done == v.total || m->paused;
+    const bool due = v.done % m->options.every == 0;
+    const bool soon =
+        Clock::now() - m->lastEnd < std::chrono::duration<double>(kDrawShare * m->lastCost);
+    if (always || (due && !soon && !m->isPosted())) m->showStep(v);
+    const bool wasPaused = m->paused;
+    while (m->paused && m->open() && !interruptRequested())
+    {
+        std::this_thread::sleep_for(kPoll);
+        m->handleKeys();
+    }
+    if (wasPaused && m->open()) m->showStep(v);  // without "PAUSED"
+    return m->open() && !(wasPaused && interruptRequested());
+}
+
+void LiveView::showResult(const SlamResult& r)
+{
+    if (!m->open() || r.steps.empty()) return;
+    const size_t total = m->inputs.rawlog.steps.size();
+    char status[200];
+    std::snprintf(status, sizeof(status), "%s: %zu / %zu steps   particles %zu   landmarks %zu",
+                  r.complete ? "done" : "stopped", r.steps.size(), total, r.steps.back().particles,
+                  r.landmarks.size());
+    const bool wait = m->options.holdSeconds < 0;
+    m->paused = false;
+    m->show(mapFigureOf(r, m->inputs, m->title), status,
+            wait ? "press a key here, or close the window, to exit" : "");
+    m->showLastFrame();
+    if (interruptRequested()) return;
+    m->window->clearKeyHitFlag();
+    waitFor([&] { return !m->open() || interruptRequested() || (wait && m->window->keyHit()); },
+            wait ? 1e9 : m->options.holdSeconds);
+}
+
+}  // namespace acslam

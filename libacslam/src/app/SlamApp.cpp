@@ -1,0 +1,760 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file SlamApp.cpp
+ * @brief Command-line parsing and dispatch of acslam-cli.
+ */
+#include <acslam/app/LiveView.h>
+#include <acslam/app/ProgressLine.h>
+#include <acslam/app/SlamApp.h>
+#include <acslam/data/Calibration.h>
+#include <acslam/data/Importers.h>
+#include <acslam/data/Simulator.h>
+#include <acslam/evaluation/Compare.h>
+#include <acslam/evaluation/Interrupt.h>
+#include <acslam/evaluation/RunMap.h>
+#include <acslam/evaluation/SlamRun.h>
+#include <acslam/evaluation/Soak.h>
+#include <mrpt/3rdparty/tclap/CmdLine.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/system/filesystem.h>
+
+#include <unistd.h>
+#include <array>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "detail/errors.h"
+#include "detail/ini.h"
+
+namespace acslam
+{
+namespace
+{
+/** TCLAP output that turns a parse failure into an exception (one-line error). */
+struct ThrowingOutput : public TCLAP::StdOutput
+{
+    void failure(TCLAP::CmdLineInterface&, TCLAP::ArgException& e) override
+    {
+        const std::string id = e.argId();
+        const bool named = id.find_first_not_of(' ') != std::string::npos;
+        throw std::invalid_argument((named ? id + ": " : std::string()) + e.error() +
+                                    " (try --help)");
+    }
+};
+
+std::string absolute(const std::string& path)
+{
+    if (path.empty() || path.front() == '/') return path;
+    return mrpt::system::getcwd() + "/" + path;
+}
+
+std::string readTextFile(const std::string& path)
+{
+    if (!mrpt::system::fileExists(path)) throw std::runtime_error(path + ": no such file");
+    std::ifstream f(path);
+    if (!f) throw std::runtime_error(path + ": cannot open");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+bool wantsHelp(int argc, const char* const* argv)
+{
+    for (int i = 1; i < argc; i++)
+    {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h") return true;
+    }
+    return false;
+}
+
+/** The INI file of --ini, and the folder its relative paths are resolved against. */
+struct IniFile
+{
+    mrpt::config::CConfigFileMemory content;
+    std::string dir;
+};
+IniFile loadIni(const std::string& path)
+{
+    IniFile f;
+    f.content.setContent(readTextFile(path));
+    f.dir = mrpt::system::extractFileDirectory(absolute(path));
+    if (f.dir.empty()) f.dir = ".";
+    return f;
+}
+
+/** The name a command's help and errors show: `acslam-cli COMMAND` (and a subcommand). */
+std::string commandName(const char* const* argv, int first)
+{
+    std::string name = "acslam-cli";
+    for (int i = 1; i < first; i++) name += std::string(" ") + argv[i];
+    return name;
+}
+
+/** Parses `acslam-cli COMMAND args...` with TCLAP (the command's name, then its arguments,
+ * from argv[first]); returns false when --help was given, with the usage text in `help`. */
+bool parseCommand(TCLAP::CmdLine& cmd, int argc, const char* const* argv, int first,
+                  std::string& help)
+{
+    ThrowingOutput output;
+    delete cmd.getOutput();  // TCLAP's own default output: setOutput() would leak it
+    cmd.setOutput(&output);
+    const std::string name = commandName(argv, first);
+    cmd.getProgramName() = name;  // TCLAP names the program only once it parses
+    std::vector<const char*> args{name.c_str()};
+    for (int i = first; i < argc; i++) args.push_back(argv[i]);
+    if (wantsHelp(argc, argv))
+    {
+        // TCLAP prints its usage to std::cout: capture it, so that it goes to cliMain's `out`.
+        std::ostringstream text;
+        struct Restore
+        {
+            std::streambuf* previous;
+            ~Restore() { std::cout.rdbuf(previous); }
+        } restore{std::cout.rdbuf(text.rdbuf())};
+        TCLAP::StdOutput().usage(cmd);
+        help = text.str();
+        return false;
+    }
+    cmd.parse(static_cast<int>(args.size()), args.data());
+    return true;
+}
+
+/** The job that prints a command's --help. */
+std::function<void(std::ostream&)> printHelp(const std::string& help)
+{
+    return [help](std::ostream& o) { o << help; };
+}
+
+std::string signalName(int signal)
+{
+    if (signal == SIGINT) return "SIGINT";
+    if (signal == SIGTERM) return "SIGTERM";
+    return signal > 0 ? "signal " + std::to_string(signal) : "interrupt";
+}
+
+std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
+{
+    if (!arg.isSet()) return std::nullopt;
+    char* end = nullptr;
+    const long long v = std::strtoll(arg.getValue().c_str(), &end, 10);
+    if (arg.getValue().empty() || *end != '\0' || v < 0 || v > 0xffffffffLL)
+        throw std::invalid_argument("--seed " + arg.getValue() + ": not a non-negative integer");
+    return static_cast<uint32_t>(v);
+}
+
+/** A positive count given as `text` to `option`. */
+size_t parseCount(const std::string& option, const std::string& text)
+{
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || v < 1)
+        throw std::invalid_argument(option + " " + text + ": not a positive integer");
+    return static_cast<size_t>(v);
+}
+
+/** ACSLAM_LIVE_HOLD_S: how long [s] the live view shows the finished run instead of waiting for
+ * a key (scripts, the tests); unset: wait. */
+double liveHoldSeconds()
+{
+    const char* v = std::getenv("ACSLAM_LIVE_HOLD_S");
+    if (!v || !*v) return -1;
+    char* end = nullptr;
+    const double s = std::strtod(v, &end);
+    if (*end != '\0' || !(s >= 0) || !std::isfinite(s))
+        throw std::invalid_argument(std::string("ACSLAM_LIVE_HOLD_S=") + v +
+                                    ": not a number of seconds >= 0");
+    return s;
+}
+
+std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
+{
+    const std::string algo = cfg.methodName();
+    char buf[512];
+    int n = std::snprintf(buf, sizeof(buf), "%s on %s (%zu steps, seed %u): ", algo.c_str(),
+                          mrpt::system::extractFileName(cfg.run.rawlog).c_str(), r.steps.size(),
+                          cfg.run.random_seed);
+    if (r.groundTruth.empty())
+        n += std::snprintf(buf + n, sizeof(buf) - n, "no ground truth, ");
+    else
+    {
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "position RMSE %.4f m (odometry alone %.4f m), final error %.4f m, ",
+                           r.position_rmse_m, r.odometry_position_rmse_m, r.final_position_error_m);
+        if (std::isfinite(r.yaw_rmse_deg))
+            n += std::snprintf(buf + n, sizeof(buf) - n, "yaw RMSE %.3f deg, ", r.yaw_rmse_deg);
+    }
+    if (!r.groundTruth.empty() && (r.evaluated_steps < r.steps.size() ||
+                                   cfg.run.ground_truth_alignment != GroundTruthAlignment::None))
+        n +=
+            std::snprintf(buf + n, sizeof(buf) - n, "(%zu of %zu steps with truth, alignment %s), ",
+                          r.evaluated_steps, r.steps.size(),
+                          mrpt::typemeta::TEnumType<GroundTruthAlignment>::value2name(
+                              cfg.run.ground_truth_alignment)
+                              .c_str());
+    if (r.invalid_measurements > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n, "%zu invalid measurements skipped, ",
+                           r.invalid_measurements);
+    if (r.underflow_steps > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "%zu steps with every likelihood underflowed, ", r.underflow_steps);
+    if (r.outlier_measurements > 0)
+        n += std::snprintf(buf + n, sizeof(buf) - n,
+                           "%.1f outlier measurements not applied (per particle), ",
+                           r.outlier_measurements);
+    std::snprintf(buf + n, sizeof(buf) - n,
+                  "%zu landmarks, mean particles %.1f, filter CPU %.3f s\n", r.landmarks.size(),
+                  r.mean_particles, r.filter_cpu_s);
+    return buf;
+}
+
+std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini(
+        "", "ini",
+        "INI file (MRPT dialect); without it every option keeps its default (ACSLAM, models "
+        "from the rawlog) and --rawlog is required",
+        false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides [SLAM_App] rawlog)", false,
+                                        "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gt("", "ground-truth",
+                                    "robot-path ground truth (overrides [SLAM_App] ground_truth)",
+                                    false, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gtLandmarks(
+        "", "ground-truth-landmarks",
+        "true landmarks, x y z type 0 0 ID (overrides [SLAM_App] ground_truth_landmarks)", false,
+        "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> algorithm(
+        "", "algorithm",
+        "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
+        "EKF-SLAM, [MRPT_EKF]) | MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])",
+        false, "", "NAME", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
+                                      "N", cmd);
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", false, "", "DIR", cmd);
+    TCLAP::MultiArg<std::string> set(
+        "", "set", "'Section.key value': sets one INI key over the file (repeatable)", false,
+        "SETTING", cmd);
+    TCLAP::SwitchArg dump("", "dump-defaults", "print a commented INI of every option", cmd);
+    TCLAP::SwitchArg live("", "live",
+                          "show the run in an MRPT 3D window while it runs (space: pause; "
+                          "closing the window stops the run, outputs kept); needs a display",
+                          cmd);
+    TCLAP::ValueArg<std::string> liveEvery(
+        "", "live-every",
+        "with --live, redraw every N steps (default 1; a redraw the window cannot take yet is "
+        "skipped: drawing never holds the run up)",
+        false, "", "N", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+
+    if (dump.getValue())
+        return [](std::ostream& o)
+        {
+            mrpt::config::CConfigFileMemory ini;
+            SlamConfig{}.saveToIni(ini);
+            o << "# acslam-cli run: every option with its default.\n" << ini.getContent();
+        };
+    if (!ini.isSet() && !rawlog.isSet())
+        throw std::invalid_argument("run: give --rawlog FILE, --ini FILE or both (try --help)");
+    if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
+    // Without an INI, the defaults: as MRPT's apps, the rawlog brings the sensor and motion
+    // models.
+    IniFile f;
+    if (ini.isSet())
+        f = loadIni(ini.getValue());
+    else
+        f.dir = mrpt::system::getcwd();
+    if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
+    if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
+    if (gtLandmarks.isSet())
+        f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
+    if (algorithm.isSet() &&
+        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
+        f.content.write("SLAM_App", "method", algorithm.getValue());
+    else if (algorithm.isSet())
+    {
+        f.content.write("SLAM_App", "method", "FastSLAM");
+        f.content.write("FastSLAM", "algorithm", algorithm.getValue());
+    }
+    if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
+    for (const std::string& item : set.getValue())
+    {
+        std::array<std::string, 3> setting;
+        if (!detail::parseSetting(item, setting))
+            throw std::invalid_argument("--set '" + item +
+                                        "': expected 'Section.key value', e.g. "
+                                        "'FastSLAM.algorithm FastSLAM2'");
+        f.content.write(setting[0], setting[1], setting[2]);
+    }
+    const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
+    std::optional<LiveViewOptions> liveOptions;
+    if (liveEvery.isSet() && !live.isSet())
+        throw std::invalid_argument("--live-every: needs --live");
+    if (live.isSet())
+    {
+        if (cfg.run.method != Method::FastSLAM)
+            throw std::invalid_argument(
+                "--live: draws acslam's filters (FastSLAM1, FastSLAM2, CESLAM, ACSLAM), not " +
+                cfg.methodName() + ", which reports no state while it runs");
+        LiveViewOptions lo;
+        if (liveEvery.isSet()) lo.every = parseCount("--live-every", liveEvery.getValue());
+        lo.holdSeconds = liveHoldSeconds();
+        LiveView::requireDisplay();  // before anything runs
+        liveOptions = lo;
+    }
+    return [cfg, liveOptions, outDir = out.getValue()](std::ostream& o)
+    {
+        // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
+        installInterruptHandlers();
+        const RunInputs in = loadRunInputs(cfg);
+        std::unique_ptr<LiveView> view;
+        if (liveOptions) view = std::make_unique<LiveView>(in, mapTitle(cfg, in), *liveOptions);
+        // A progress line on a terminal once the run takes over a second, nothing otherwise.
+        ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
+        const SlamResult r = runSlam(
+            cfg, in,
+            [&](size_t done, size_t total)
+            {
+                progress.update(done, total);
+                return !interruptRequested();
+            },
+            view ? view->viewer() : StepViewer{});
+        progress.finish();
+        writeRunOutputs(r, outDir);
+        writeRunMap(r, in, outDir);
+        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n" << std::flush;
+        const bool closed = view && view->closed();
+        if (view && !closed && !interruptRequested())
+        {
+            if (liveOptions->holdSeconds < 0)
+                std::cerr << "live view: press a key in its window, or close it, to exit\n";
+            view->showResult(r);
+        }
+        view.reset();
+        if (!r.complete)
+            throw Interrupted(
+                (closed ? std::string("live view window closed") : signalName(interruptSignal())) +
+                    " after step " + std::to_string(r.steps.size()) + " of " +
+                    std::to_string(in.rawlog.steps.size()) + ": the outputs so far are in " +
+                    outDir + " (metrics.json: \"complete\": false)",
+                closed ? SIGINT : interruptSignal());
+    };
+}
+
+/** Count of the bearing-range measurements in a dataset. */
+size_t measurementsIn(const Dataset& d)
+{
+    size_t n = 0;
+    for (const auto& step : d.steps)
+        if (const auto obs =
+                step.frame->getObservationByClass<mrpt::obs::CObservationBearingRange>())
+            n += obs->sensedData.size();
+    return n;
+}
+
+std::function<void(std::ostream&)> parseSoak(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli soak: a long simulated run that keeps nothing, printing memory",
+                       ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini(
+        "", "ini", "INI with [Simulator] (a closed path) and the filter's sections", true, "",
+        "FILE", cmd);
+    TCLAP::ValueArg<size_t> steps("", "steps", "steps to run (default 1000000)", false, 1000000,
+                                  "N", cmd);
+    TCLAP::ValueArg<size_t> every("", "report-every", "steps between reports (default 100000)",
+                                  false, 100000, "N", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "seed of the simulation and the filter", false,
+                                      "", "N", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+    const IniFile f = loadIni(ini.getValue());
+    const auto s = parseSeed(seed);
+    return [text = f.content.getContent(), dir = f.dir, s, n = steps.getValue(),
+            k = every.getValue()](std::ostream& o)
+    {
+        const mrpt::config::CConfigFileMemory content(text);
+        o << "step,resident_mib,landmarks,particles,pruned,invalid,underflow_steps,"
+             "window_rmse_m,window_cpu_s\n";
+        double first = 0, worst = 0;
+        runSoak(content, dir, n, k, s,
+                [&](const SoakReport& r)
+                {
+                    char line[256];
+                    std::snprintf(line, sizeof(line), "%zu,%.1f,%zu,%zu,%zu,%zu,%zu,%.3f,%.2f\n",
+                                  r.step, r.resident_mib, r.landmarks, r.particles, r.pruned,
+                                  r.invalid, r.underflow_steps, r.window_rmse_m, r.window_cpu_s);
+                    o << line << std::flush;
+                    if (first == 0) first = r.resident_mib;
+                    worst = std::max(worst, r.resident_mib);
+                });
+        char line[160];
+        std::snprintf(line, sizeof(line),
+                      "resident memory: %.1f MiB at the first report, at most %.1f MiB after it "
+                      "(%+.1f %%)\n",
+                      first, worst, 100 * (worst - first) / first);
+        o << line;
+    };
+}
+
+std::function<void(std::ostream&)> parseSimulate(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli simulate: write a simulated rawlog and its ground truth", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini", "INI file with a [Simulator] section", true, "",
+                                     "FILE", cmd);
+    TCLAP::ValueArg<std::string> out("", "out",
+                                     "output prefix: writes PREFIX.rawlog, PREFIX.ini and "
+                                     "PREFIX_ground_truth*.txt",
+                                     true, "", "PREFIX", cmd);
+    TCLAP::ValueArg<std::string> seed("", "seed", "noise seed (overrides [Simulator] random_seed)",
+                                      false, "", "N", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+    const IniFile f = loadIni(ini.getValue());
+    const auto s = parseSeed(seed);
+    return [text = f.content.getContent(), dir = f.dir, s, prefix = out.getValue()](std::ostream& o)
+    {
+        const mrpt::config::CConfigFileMemory content(text);
+        const Dataset d = simulateToFiles(content, dir, prefix, s);
+        o << "simulated " << d.steps.size() << " steps, " << d.landmarks.size() << " landmarks, "
+          << measurementsIn(d) << " landmark measurements: " << prefix << ".rawlog\n";
+    };
+}
+
+/** Writes rows of `x y yaw` (or `x y id` for landmarks) to a text file. */
+void writeRows(const std::string& path, const std::string& header,
+               const std::vector<std::array<double, 3>>& rows)
+{
+    std::ofstream f(path);
+    f << header << "\n";
+    f.precision(10);
+    for (const auto& r : rows) f << r[0] << " " << r[1] << " " << r[2] << "\n";
+    if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+std::function<void(std::ostream&)> parseImport(int argc, const char* const* argv)
+{
+    const std::string kind = argc >= 3 ? argv[2] : "";
+    if (kind != "victoria-park" && kind != "mrclam")
+        throw std::invalid_argument(
+            "import: give victoria-park or mrclam (try acslam-cli import "
+            "victoria-park --help)");
+    TCLAP::CmdLine cmd("acslam-cli import " + kind + ": raw dataset to rawlog + ground truth", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> dir("", "dir", "folder of the raw dataset files", true, "", "DIR",
+                                     cmd);
+    TCLAP::ValueArg<std::string> out(
+        "", "out", "output prefix: PREFIX.rawlog and PREFIX_*.txt / .tum", true, "", "PREFIX", cmd);
+    TCLAP::ValueArg<double> stdRange("", "std-range", "range noise written [m]", false, 0, "M",
+                                     cmd);
+    TCLAP::ValueArg<double> stdBearing("", "std-bearing-deg", "bearing noise written [deg]", false,
+                                       0, "DEG", cmd);
+    TCLAP::ValueArg<int> robot("", "robot", "mrclam: robot 1..5", false, 1, "N", cmd);
+    TCLAP::SwitchArg hideIds("", "hide-ids", "mrclam: write landmarkID = -1", cmd);
+    TCLAP::SwitchArg clutter("", "robots-as-clutter",
+                             "mrclam: keep measurements of other robots (landmarkID = -1)", cmd);
+    TCLAP::ValueArg<std::string> unknown("", "unknown-barcodes",
+                                         "mrclam: Error | Drop | Clutter (default Drop)", false,
+                                         "Drop", "POLICY", cmd);
+    TCLAP::ValueArg<double> delay("", "odometry-delay", "mrclam: added to odometry times [s]",
+                                  false, 0, "S", cmd);
+    TCLAP::ValueArg<double> maxInterval(
+        "", "max-step-interval",
+        "mrclam: insert odometry-only steps so that none spans more than S seconds (0: off)", false,
+        0, "S", cmd);
+    TCLAP::ValueArg<double> carA("", "laser-ahead",
+                                 "victoria-park: laser ahead of the rear axle, a [m]", false, 0,
+                                 "M", cmd);
+    TCLAP::ValueArg<double> carB("", "laser-left",
+                                 "victoria-park: laser left of the car's centre line, b [m]", false,
+                                 0, "M", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
+    const auto positive = [](TCLAP::ValueArg<double>& a, const char* name)
+    {
+        if (a.isSet() && !(a.getValue() > 0))
+            throw std::invalid_argument(std::string(name) + ": must be > 0");
+    };
+    positive(stdRange, "--std-range");
+    positive(stdBearing, "--std-bearing-deg");
+    const std::string prefix = out.getValue();
+    if (kind == "victoria-park")
+    {
+        VictoriaParkImportOptions o;
+        o.dir = dir.getValue();
+        if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
+        if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
+        if (carA.isSet()) o.a = carA.getValue();
+        if (carB.isSet()) o.b = carB.getValue();
+        return [o, prefix](std::ostream& os)
+        {
+            const VictoriaParkImport im = importVictoriaPark(o);
+            writeDataset(im.dataset, prefix);
+            std::vector<std::array<double, 3>> poses, lms;
+            for (const auto& p : im.isam2Poses) poses.push_back({p.x, p.y, p.phi});
+            for (const auto& l : im.isam2Landmarks)
+                lms.push_back({l.x, l.y, static_cast<double>(l.id)});
+            writeRows(prefix + "_isam2_robot_path.txt",
+                      "% iSAM2 reference solution (not a measurement): x y yaw, no timestamps",
+                      poses);
+            writeRows(prefix + "_isam2_landmarks.txt", "% iSAM2 reference landmarks: x y ID", lms);
+            os << "imported " << im.scans << " scans (" << im.scansWithoutDetections
+               << " without detections), " << im.detections << " tree detections ("
+               << im.detectionsBeyondMaxRange << " beyond the maximum range dropped): " << prefix
+               << ".rawlog, " << prefix << "_gps.tum\n";
+        };
+    }
+    MrclamImportOptions o;
+    o.dir = dir.getValue();
+    o.robot = robot.getValue();
+    o.hide_ids = hideIds.getValue();
+    o.robots_as_clutter = clutter.getValue();
+    if (!mrpt::typemeta::TEnumType<UnknownBarcodePolicy>::getBimap().inverse(unknown.getValue(),
+                                                                             o.unknown_barcodes))
+        throw std::invalid_argument("--unknown-barcodes " + unknown.getValue() +
+                                    ": not Error, Drop or Clutter");
+    o.odometry_delay_s = delay.getValue();
+    o.max_step_interval_s = maxInterval.getValue();
+    if (stdRange.isSet()) o.std_range_m = stdRange.getValue();
+    if (stdBearing.isSet()) o.std_bearing_rad = mrpt::DEG2RAD(stdBearing.getValue());
+    return [o, prefix](std::ostream& os)
+    {
+        const MrclamImport im = importMrclam(o);
+        writeDataset(im.dataset, prefix);
+        for (const auto& w : im.warnings) os << "warning: " << w << "\n";
+        os << "imported robot " << o.robot << ": " << im.dataset.steps.size() << " steps, "
+           << im.landmarkMeasurements << " landmark measurements, " << im.robotMeasurements
+           << " of robots (" << (o.robots_as_clutter ? "kept as clutter" : "dropped") << "), "
+           << im.unknownBarcodes << " unknown barcodes, " << im.outsideSensorLimits
+           << " outside the sensor limits, " << im.odometryOnlySteps
+           << " odometry-only steps inserted: " << prefix << ".rawlog\n";
+    };
+}
+
+/** Robots "A..B" or "A,B,..." (each 1..5). */
+std::vector<int> parseRobots(const std::string& text)
+{
+    const auto bad = [&]
+    {
+        return std::invalid_argument("--robots " + text +
+                                     ": expected A..B or a comma-separated list of robots 1..5");
+    };
+    const auto robot = [&](const std::string& s)
+    {
+        char* end = nullptr;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || v < 1 || v > 5) throw bad();
+        return static_cast<int>(v);
+    };
+    std::vector<int> out;
+    const auto dots = text.find("..");
+    if (dots != std::string::npos)
+    {
+        const int a = robot(text.substr(0, dots)), b = robot(text.substr(dots + 2));
+        if (b < a) throw bad();
+        for (int k = a; k <= b; k++) out.push_back(k);
+        return out;
+    }
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) out.push_back(robot(item));
+    if (out.empty()) throw bad();
+    return out;
+}
+
+std::function<void(std::ostream&)> parseCalibrate(int argc, const char* const* argv)
+{
+    const std::string kind = argc >= 3 ? argv[2] : "";
+    if (kind != "victoria-park" && kind != "mrclam")
+        throw std::invalid_argument(
+            "calibrate: give victoria-park or mrclam (try acslam-cli calibrate "
+            "victoria-park --help)");
+    TCLAP::CmdLine cmd("acslam-cli calibrate " + kind +
+                           ": the fits behind the import defaults, from the raw files (Markdown)",
+                       ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> dir("", "dir", "folder of the raw dataset files", true, "", "DIR",
+                                     cmd);
+    TCLAP::ValueArg<std::string> robots("", "robots", "mrclam: robots pooled (default 1..5)", false,
+                                        "1..5", "A..B", cmd);
+    TCLAP::ValueArg<std::string> residuals(
+        "", "residuals", "mrclam: also write every measurement's residual against Vicon (CSV)",
+        false, "", "FILE", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 3, help)) return printHelp(help);
+    if (kind == "victoria-park")
+    {
+        if (robots.isSet()) throw std::invalid_argument("--robots: only for calibrate mrclam");
+        if (residuals.isSet())
+            throw std::invalid_argument("--residuals: only for calibrate mrclam");
+        VictoriaParkCalibrationOptions o;
+        o.dir = dir.getValue();
+        return [o](std::ostream& os) { os << toMarkdown(calibrateVictoriaPark(o)); };
+    }
+    MrclamCalibrationOptions o;
+    o.dir = dir.getValue();
+    o.robots = parseRobots(robots.getValue());
+    return [o, csv = residuals.getValue()](std::ostream& os)
+    {
+        const MrclamCalibration c = calibrateMrclam(o);
+        if (!csv.empty()) writeResiduals(c, csv);
+        os << toMarkdown(c);
+    };
+}
+
+std::function<void(std::ostream&)> parseCompare(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli compare: every method on every dataset and seed", ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini", "comparison INI ([Compare] and dataset sections)",
+                                     true, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> seeds("", "seeds", "seeds A..B (overrides [Compare] seeds)", false,
+                                       "", "A..B", cmd);
+    TCLAP::ValueArg<std::string> shard(
+        "", "shard", "run only shard K of N (jobs i with i mod N = K-1)", false, "1/1", "K/N", cmd);
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
+    TCLAP::SwitchArg restart(
+        "", "restart",
+        "start afresh: without it, the (dataset, seed) jobs already complete in DIR from the "
+        "same comparison are kept (an interrupted compare resumes)",
+        cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+    IniFile f = loadIni(ini.getValue());
+    if (seeds.isSet()) f.content.write("Compare", "seeds", seeds.getValue());
+    const CompareOptions opts = CompareOptions::fromIni(f.content, f.dir);
+    const Shard sh = Shard::parse(shard.getValue());
+    return [opts, sh, dir = out.getValue(), resume = !restart.getValue()](std::ostream& o)
+    {
+        installInterruptHandlers();  // SIGINT / SIGTERM: the job under way is dropped
+        o << runComparison(opts, sh, dir, std::cerr, isatty(fileno(stderr)) != 0, resume)
+          << "tables and figures in " << dir << "\n";
+    };
+}
+
+std::function<void(std::ostream&)> parseMerge(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd("acslam-cli merge: tables and figures of several compare shards", ' ',
+                       "0.1.0");
+    TCLAP::ValueArg<std::string> out("", "out", "output directory", true, "", "DIR", cmd);
+    TCLAP::ValueArg<std::string> reference("", "reference",
+                                           "method of the ratio columns (default: the shards')",
+                                           false, "", "METHOD", cmd);
+    TCLAP::UnlabeledMultiArg<std::string> dirs("dirs", "compare output folders (shards)", true,
+                                               "DIR", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+    std::string ref = reference.getValue();
+    if (ref.empty())
+    {
+        std::ifstream f(dirs.getValue().front() + "/reference.txt");
+        if (!(f >> ref)) ref = "FastSLAM2";
+    }
+    return [inputs = dirs.getValue(), ref, dir = out.getValue()](std::ostream& o)
+    { o << renderReport(inputs, dir, ref) << "tables and figures in " << dir << "\n"; };
+}
+}  // namespace
+
+SlamApp::SlamApp() : mrpt::system::COutputLogger("acslam") {}
+
+std::string SlamApp::usage()
+{
+    return "acslam-cli: particle-filter landmark SLAM (FastSLAM 1.0/2.0, CESLAM, ACSLAM) on MRPT\n"
+           "\n"
+           "Usage:\n"
+           "  acslam-cli run [--ini FILE] [--rawlog FILE] [--ground-truth FILE]\n"
+           "                 [--ground-truth-landmarks FILE]\n"
+           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
+           "                 [--seed N] [--set 'Section.key value']...\n"
+           "                 [--live [--live-every N]]\n"
+           "                 --out DIR\n"
+           "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
+           "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"
+           "      metrics.json, config.ini, map.png and map.3Dscene (SceneViewer3D) into DIR\n"
+           "      and prints the accuracy. On a terminal, a run over a second long shows a\n"
+           "      progress line with its ETA on stderr. --live [--live-every N] shows the run\n"
+           "      in an MRPT 3D window (space pauses; closing it stops the run).\n"
+           "  acslam-cli run --dump-defaults\n"
+           "      Prints a commented INI with every option and its default.\n"
+           "  acslam-cli simulate --ini FILE --out PREFIX [--seed N]\n"
+           "      Simulates [Simulator] of FILE: PREFIX.rawlog, PREFIX.ini and ground truth.\n"
+           "  acslam-cli import victoria-park --dir DIR --out PREFIX\n"
+           "  acslam-cli import mrclam --dir DIR [--robot N] [--hide-ids] --out PREFIX\n"
+           "      Converts a raw dataset (../shared/datasets) to PREFIX.rawlog + ground truth.\n"
+           "  acslam-cli calibrate victoria-park --dir DIR\n"
+           "  acslam-cli calibrate mrclam --dir DIR [--robots 1..5] [--residuals FILE]\n"
+           "      Reproduces the import defaults that came from fits of the raw data (Markdown).\n"
+           "  acslam-cli compare --ini FILE [--seeds A..B] [--shard K/N] [--restart] --out DIR\n"
+           "      Every method of FILE on every dataset and seed: tables and figures in DIR.\n"
+           "      Jobs already complete in DIR (same comparison) are kept: rerun to resume.\n"
+           "  acslam-cli merge DIR1 DIR2 ... --out DIR\n"
+           "      The tables and figures of several compare shards together.\n"
+           "  acslam-cli soak --ini FILE [--steps N] [--report-every N] [--seed N]\n"
+           "      A long simulated run that keeps nothing; prints memory and map size (CSV).\n"
+           "  acslam-cli COMMAND --help\n"
+           "      Options of one command.\n"
+           "\n"
+           "SIGINT or SIGTERM (once) stops run after its current step, writing the outputs so\n"
+           "far, and compare after its current run, keeping the jobs complete; either then exits\n"
+           "with 128 + the signal (130, 143). A second signal ends the process at once.\n";
+}
+
+void SlamApp::initialize(int argc, const char* const* argv)
+{
+    const std::string command = argc < 2 ? "help" : argv[1];
+    m_job = {};
+    if (command == "help" || command == "--help" || command == "-h")
+        m_job = [](std::ostream& o) { o << usage(); };
+    else if (command == "run")
+        m_job = parseRun(argc, argv);
+    else if (command == "simulate")
+        m_job = parseSimulate(argc, argv);
+    else if (command == "import")
+        m_job = parseImport(argc, argv);
+    else if (command == "calibrate")
+        m_job = parseCalibrate(argc, argv);
+    else if (command == "compare")
+        m_job = parseCompare(argc, argv);
+    else if (command == "soak")
+        m_job = parseSoak(argc, argv);
+    else if (command == "merge")
+        m_job = parseMerge(argc, argv);
+    else
+        throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
+}
+
+void SlamApp::run(std::ostream& out)
+{
+    if (m_job) m_job(out);
+}
+
+int cliMain(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
+{
+    try
+    {
+        SlamApp app;
+        app.initialize(argc, argv);
+        app.run(out);
+        return 0;
+    }
+    catch (const Interrupted& e)
+    {
+        err << "acslam-cli: interrupted: " << e.what() << "\n";
+        return e.exitCode();
+    }
+    catch (const std::exception& e)
+    {
+        err << "acslam-cli: error: " << detail::innermostMessage(e) << "\n";
+        return 1;
+    }
+}
+
+}  // namespace acslam

@@ -1,0 +1,786 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file FastSlamPdf.cpp
+ * @brief The step shared by FastSLAM 1.0, FastSLAM 2.0, CESLAM and ACSLAM.
+ */
+#include <acslam/filter/FastSlamPdf.h>
+
+#include <acslam/filter/Resampling.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationBearingRange.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+namespace acslam
+{
+using mrpt::bayes::CParticleFilter;
+
+FastSlamPdf::FastSlamPdf(size_t numParticles)
+{
+    reset(numParticles);
+}
+
+void FastSlamPdf::reset(size_t numParticles)
+{
+    m_particles.assign(numParticles, CParticleData{});
+    m_slotRng.clear();
+    m_idToIndex.clear();
+    m_cellSize = 0;
+    m_steps = 0;
+    m_invalidMeasurements = 0;
+    m_underflowSteps = 0;
+    m_prunedLandmarks = 0;
+    m_outliers = 0;
+    m_nisSum = 0;
+    m_nisCount = 0;
+    m_closureWindow.clear();
+    m_closuresLastStep = m_closures = {};
+}
+
+void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
+{
+    if (!(cellSize > 0)) throw std::invalid_argument("setMap: cellSize must be > 0");
+    m_cellSize = cellSize;
+    m_idToIndex.clear();
+    SharedLandmarkMap shared;
+    shared.setCellSize(cellSize);
+    for (size_t i = 0; i < map.size(); i++)
+    {
+        Landmark lm = map[i];
+        lm.hits = std::numeric_limits<uint16_t>::max();  // known: never tentative
+        shared.push_back(lm);
+        if (map[i].id >= 0) m_idToIndex[map[i].id] = i;
+    }
+    for (auto& p : m_particles)
+    {
+        p.d.landmarks = shared;
+        p.d.tentative.clear();
+    }
+}
+
+std::vector<double> FastSlamPdf::logWeights() const
+{
+    std::vector<double> w;
+    w.reserve(m_particles.size());
+    for (const auto& p : m_particles) w.push_back(p.log_w);
+    return w;
+}
+
+const FastSlamParticle& FastSlamPdf::bestParticle() const
+{
+    return getMostLikelyParticle()->d;
+}
+
+TPose2D FastSlamPdf::weightedMeanPose() const
+{
+    double maxLogW = -std::numeric_limits<double>::infinity();
+    for (const auto& p : m_particles) maxLogW = std::max(maxLogW, p.log_w);
+    double sw = 0, x = 0, y = 0, c = 0, s = 0;
+    for (const auto& p : m_particles)
+    {
+        const double w = std::exp(p.log_w - maxLogW);
+        sw += w, x += w * p.d.mean.x, y += w * p.d.mean.y;
+        c += w * std::cos(p.d.mean.phi), s += w * std::sin(p.d.mean.phi);
+    }
+    return {x / sw, y / sw, std::atan2(s, c)};
+}
+
+Matrix3 FastSlamPdf::weightedPoseCovariance() const
+{
+    const TPose2D mean = weightedMeanPose();
+    double maxLogW = -std::numeric_limits<double>::infinity();
+    for (const auto& p : m_particles) maxLogW = std::max(maxLogW, p.log_w);
+    double sw = 0;
+    Matrix3 cov = Matrix3::Zero();
+    for (const auto& p : m_particles)
+    {
+        const double w = std::exp(p.log_w - maxLogW);
+        const Vector3 d(p.d.mean.x - mean.x, p.d.mean.y - mean.y,
+                        wrapAngle(p.d.mean.phi - mean.phi));
+        sw += w;
+        cov += w * (d * d.transpose() + p.d.meanCov);
+    }
+    return cov / sw;
+}
+
+FastSlamPdf::SensorView FastSlamPdf::viewOf(const mrpt::obs::CObservationBearingRange& obs) const
+{
+    const auto& sp = obs.sensorLocationOnRobot;
+    SensorView v;
+    v.sensor =
+        options.sensor_pose_from_rawlog ? TPose2D{sp.x(), sp.y(), sp.yaw()} : options.sensor_pose;
+    if (!std::isfinite(v.sensor.x) || !std::isfinite(v.sensor.y) || !std::isfinite(v.sensor.phi))
+        throw std::invalid_argument("bearing-range observation with a non-finite sensor pose");
+    v.minRange = options.min_range >= 0 ? options.min_range : obs.minSensorDistance;
+    v.maxRange = options.max_range > 0 ? options.max_range : obs.maxSensorDistance;
+    const double fov = options.field_of_view > 0 ? options.field_of_view : obs.fieldOfView_yaw;
+    v.halfFov = fov > 0 ? 0.5 * fov : M_PI;
+    v.varRange = options.std_range > 0 ? mrpt::square(options.std_range)
+                                       : mrpt::square(obs.sensor_std_range);
+    v.varBearing = options.std_bearing > 0 ? mrpt::square(options.std_bearing)
+                                           : mrpt::square(obs.sensor_std_yaw);
+    return v;
+}
+
+std::vector<FastSlamPdf::SensorView> FastSlamPdf::sensorViewsOf(
+    const mrpt::obs::CSensoryFrame& sf) const
+{
+    std::vector<SensorView> out;
+    for (const auto& o : sf)
+        if (const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get()))
+            out.push_back(viewOf(*obs));
+    return out;
+}
+
+std::vector<FastSlamPdf::Measurement> FastSlamPdf::measurementsOf(
+    const mrpt::obs::CSensoryFrame& sf, size_t* invalid) const
+{
+    std::vector<Measurement> out;
+    for (const auto& o : sf)
+    {
+        const auto* obs = dynamic_cast<const mrpt::obs::CObservationBearingRange*>(o.get());
+        if (!obs) continue;
+        const SensorView view = viewOf(*obs);
+        for (const auto& d : obs->sensedData)
+        {
+            double varRange = view.varRange, varBearing = view.varBearing, covRB = 0;
+            if (obs->validCovariances)
+            {
+                if (options.std_range <= 0) varRange = d.covariance(0, 0);
+                if (options.std_bearing <= 0) varBearing = d.covariance(1, 1);
+                if (options.std_range <= 0 && options.std_bearing <= 0) covRB = d.covariance(0, 1);
+            }
+            if (options.std_range_per_m > 0)
+                varRange = mrpt::square(std::sqrt(view.varRange) +
+                                        options.std_range_per_m * std::max(0.0, double(d.range)));
+            if (!(varRange > 0) || !(varBearing > 0) || !std::isfinite(varRange) ||
+                !std::isfinite(varBearing) || !std::isfinite(covRB))
+                throw std::invalid_argument(
+                    "bearing-range observation without finite, positive range or bearing noise "
+                    "(sensor_std_range / sensor_std_yaw): set std_range and std_bearing_deg in "
+                    "[FastSLAM]");
+            SensorLimits limits;
+            limits.maxRange = view.maxRange;
+            limits.halfFov = view.halfFov;
+            limits.stdRange = std::sqrt(varRange), limits.stdBearing = std::sqrt(varBearing);
+            if (checkMeasurement(d.range, d.yaw, limits) != MeasurementFault::None)
+            {
+                if (invalid) ++*invalid;
+                continue;
+            }
+            Measurement m;
+            m.z = {d.range, wrapAngle(d.yaw)};
+            m.R << varRange, covRB, covRB, varBearing;
+            m.id = d.landmarkID;
+            m.sensor = view.sensor;
+            m.minRange = view.minRange, m.maxRange = view.maxRange, m.halfFov = view.halfFov;
+            if (options.use_landmark_ids && m.id < 0)
+                throw std::invalid_argument(
+                    "use_landmark_ids = true but a measurement has landmarkID = -1");
+            out.push_back(m);
+        }
+    }
+    return out;
+}
+
+bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
+{
+    if (options.association_threshold_type == ThresholdType::Mahalanobis)
+        return mahalanobis2 <= options.association_threshold * options.association_threshold;
+    return logLik >= options.association_threshold;
+}
+
+double FastSlamPdf::weightOf(const Association& a, Scratch& scratch) const
+{
+    scratch.nisSum += a.ll.mahalanobis2;
+    scratch.nisCount++;
+    return robustLogLik(a.ll, options.likelihood_dof);
+}
+
+bool FastSlamPdf::notApplied(const Association& a, const Measurement& m, double& logLik) const
+{
+    if (a.outlier)
+        logLik += robustLogLik(a.ll, options.likelihood_dof);  // weighed all the same
+    else if (a.ambiguous)
+        logLik += newLandmarkLogWeight(m);  // as a measurement no landmark explains
+    return a.outlier || a.ambiguous;
+}
+
+double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
+{
+    if (options.association_threshold_type == ThresholdType::LogLikelihood)
+        return options.association_threshold;
+    // The likelihood of a measurement at the gate under the sensor noise alone:
+    GaussianLogLik atGate =
+        gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity());
+    atGate.logLik -= 0.5 * std::log(m.R.determinant());
+    return robustLogLik(atGate, options.likelihood_dof);
+}
+
+/* Why the radii are safe. Let p_s be the sensor position, z = (z_r, z_b) the measurement and
+ * c = p_s + z_r (cos(theta_s + z_b), sin(theta_s + z_b)) the point it measures. A landmark at
+ * range r and bearing b passes the gate only if nu^T S^-1 nu <= g^2 with nu = (z_r - r,
+ * wrap(z_b - b)) (for LogLikelihood, log N >= T gives nu^T S^-1 nu <= -2 T - 2 log(2 pi) -
+ * log det S, and det S >= det R), hence |nu_i| <= g sqrt(S_ii) (Cauchy-Schwarz), with
+ * S = H_m P H_m^T + R + H_x Sigma H_x^T. Bounds: |P| <= L (the tier's bound), and from the
+ * rows of predictMeasurement()'s Jacobians (|H_m range row| = 1, |H_m bearing row| = 1/r;
+ * H_x rows = (a, h) with |a| = 1 and |h| <= s for the range, |a| = 1/r and |h| <= 1 + s/r for
+ * the bearing, s = |sensor offset|), h_x Sigma h_x^T <= Lxy |a|^2 + 2 C |a| |h| + Spp h^2,
+ * where Lxy bounds the xy block (Gershgorin), C the xy-phi cross terms and Spp = |Sigma_pp|:
+ *   |z_r - r| <= dr = g sqrt(L + R_rr + Lxy + 2 C s + Spp s^2), so r <= rMax = z_r + dr;
+ *   r |wrap(z_b - b)| <= g sqrt(L + r^2 R_bb + Lxy + 2 C (r + s) + Spp (r + s)^2), largest
+ *   at r = rMax: lateral.
+ * The landmark lies within |z_r - r| + 2 r |sin(delta/2)| <= dr + lateral of c. The visibility
+ * check of CESLAM/ACSLAM only rejects more. A relative margin covers rounding. */
+bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov,
+                            const Measurement& m,
+                            std::array<double, SharedLandmarkMap::kTiers>& radius) const
+{
+    const double T = options.association_threshold;
+    double g2 = options.association_threshold_type == ThresholdType::Mahalanobis
+                    ? T * T
+                    : -2 * T - 2 * std::log(2 * M_PI) - std::log(m.R.determinant());
+    if (std::isnan(g2)) return false;
+    g2 = std::max(g2, mrpt::square(options.new_landmark_threshold));  // no-man's-land too
+    const double g = std::sqrt(std::max(g2, 0.0));
+    double Lxy = 0, C = 0, Spp = 0;
+    if (poseCov)
+    {
+        const Matrix3& P = *poseCov;
+        Lxy = std::max(std::abs(P(0, 0)), std::abs(P(1, 1))) +
+              std::max(std::abs(P(0, 1)), std::abs(P(1, 0)));
+        C = std::max(std::hypot(P(0, 2), P(1, 2)), std::hypot(P(2, 0), P(2, 1)));
+        Spp = std::abs(P(2, 2));
+    }
+    const double s = std::hypot(m.sensor.x, m.sensor.y), zr = m.z[0];
+    if (!(zr >= 0)) return false;
+    for (int t = 0; t < SharedLandmarkMap::kTiers; t++)
+    {
+        const double L = map.tierBound(t);
+        if (L < 0) continue;  // empty tier
+        const double dr = g * std::sqrt(L + m.R(0, 0) + Lxy + 2 * C * s + Spp * s * s);
+        const double rMax = zr + dr, rs = rMax + s;
+        const double lateral =
+            g * std::sqrt(L + rMax * rMax * m.R(1, 1) + Lxy + 2 * C * rs + Spp * rs * rs);
+        radius[t] = (dr + lateral) * (1 + 1e-3);
+        if (!std::isfinite(radius[t])) return false;
+    }
+    return true;
+}
+
+bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const TPose2D& x,
+                                   const Matrix3* poseCov, const Measurement& m, size_t i,
+                                   bool checkVisibility, Association& out) const
+{
+    const Landmark& lm = p.landmarks[i];
+    const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
+    const Matrix2 Q = innovationCovariance(lm, pred, m.R);
+    Matrix2 S = Q;
+    if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
+    if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
+    {
+        const double k = options.visibility_margin_sigma;
+        const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
+        if (pred.z[0] + dr < m.minRange) return false;
+        if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return false;
+        if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return false;
+    }
+    out = {static_cast<int>(i), pred, Q, gaussianLogLik2(innovation(m.z, pred.z), S)};
+    return true;
+}
+
+FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
+                                                const TPose2D& x, const Matrix3* poseCov,
+                                                const Measurement& m, bool checkVisibility,
+                                                uint32_t measurement) const
+{
+    Association best;
+    double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
+    // Unknown IDs: no landmark accepted, but one within new_landmark_threshold: ambiguous.
+    const auto finish = [&]
+    {
+        best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
+        return best;
+    };
+    const auto evaluate = [&](size_t i)
+    {
+        Association a;
+        if (!evaluateLandmark(p, x, poseCov, m, i, checkVisibility, a)) return;
+        nearest2 = std::min(nearest2, a.ll.mahalanobis2);
+        if (!accepted(a.ll.logLik, a.ll.mahalanobis2)) return;
+        if (measurement != kNoPairs)
+            scratch.pairs.push_back({a.ll.logLik, measurement, static_cast<uint32_t>(i)});
+        if (a.ll.logLik > best.ll.logLik) best = a;
+    };
+    if (options.use_landmark_ids)
+    {
+        size_t index = SIZE_MAX;
+        {
+            const std::shared_lock lock(m_idMutex.m);
+            const auto it = m_idToIndex.find(m.id);
+            if (it != m_idToIndex.end()) index = it->second;
+        }
+        if (index < p.landmarks.size())
+        {
+            evaluateLandmark(p, x, poseCov, m, index, false, best);
+            const double g = options.known_id_gate;
+            best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
+            scratch.outliers += best.outlier;
+        }
+        return best;
+    }
+    std::array<double, SharedLandmarkMap::kTiers> radius{};
+    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
+    {
+        for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i);
+        return finish();
+    }
+    const TPose2D sw = compose(x, m.sensor);
+    const double a = sw.phi + m.z[1];
+    const double cx = sw.x + m.z[0] * std::cos(a), cy = sw.y + m.z[0] * std::sin(a);
+    const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
+    for (double& r : radius) r += pad;
+    p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
+    for (const uint32_t i : scratch.candidates) evaluate(i);  // ascending: ties as before
+    return finish();
+}
+
+void FastSlamPdf::planScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                           const Matrix3* poseCov, const std::vector<Measurement>& measurements,
+                           bool checkVisibility) const
+{
+    const auto n = static_cast<uint32_t>(measurements.size());
+    scratch.order.resize(n);
+    std::iota(scratch.order.begin(), scratch.order.end(), 0u);
+    scratch.plan.clear();
+    if (!options.exclusive_association || options.use_landmark_ids || n < 2) return;
+    // Every gated (measurement, landmark) pair at the prior pose, then the most likely first:
+    // each measurement and each landmark used at most once.
+    scratch.pairs.clear();
+    scratch.plan.assign(n, Association{});
+    for (uint32_t j = 0; j < n; j++)
+        scratch.plan[j] = associate(scratch, p, x, poseCov, measurements[j], checkVisibility, j);
+    std::stable_sort(scratch.pairs.begin(), scratch.pairs.end(),
+                     [](const Pair& a, const Pair& b) { return a.logLik > b.logLik; });
+    // plan[j].index: the landmark assigned (the rest of plan[j] is re-evaluated when applied);
+    // -1: none left for it, a new landmark (or ambiguous, as associate() found).
+    for (Association& a : scratch.plan) a.index = -1;
+    scratch.assignedLogLik.assign(n, -std::numeric_limits<double>::infinity());
+    scratch.taken.clear();
+    for (const Pair& q : scratch.pairs)
+    {
+        if (scratch.plan[q.measurement].index >= 0 ||
+            std::find(scratch.taken.begin(), scratch.taken.end(), q.landmark) !=
+                scratch.taken.end())
+            continue;
+        scratch.plan[q.measurement].index = static_cast<int>(q.landmark);
+        scratch.assignedLogLik[q.measurement] = q.logLik;
+        scratch.taken.push_back(q.landmark);
+    }
+    // The most confident first: in FastSLAM 2.0 and CESLAM each one corrects the pose for the
+    // next.
+    std::stable_sort(scratch.order.begin(), scratch.order.end(),
+                     [&](uint32_t a, uint32_t b)
+                     { return scratch.assignedLogLik[a] > scratch.assignedLogLik[b]; });
+}
+
+FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const FastSlamParticle& p,
+                                                      const TPose2D& x, const Matrix3* poseCov,
+                                                      const Measurement& m, uint32_t j,
+                                                      bool checkVisibility) const
+{
+    if (scratch.plan.empty()) return associate(scratch, p, x, poseCov, m, checkVisibility);
+    const Association& planned = scratch.plan[j];
+    if (planned.index < 0) return planned;
+    Association a;  // the planned landmark, predicted from the pose as corrected so far
+    evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a);
+    return a;
+}
+
+void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
+                                   const Measurement& m, Scratch& scratch)
+{
+    p.landmarks.modify(index,
+                       [&](Landmark& lm)
+                       {
+                           updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R);
+                           scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
+                           lm.seen = static_cast<uint32_t>(m_steps);
+                       });
+    markSeen(p, index, scratch);
+}
+
+void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m,
+                              Scratch& scratch)
+{
+    p.landmarks.setCellSize(m_cellSize);
+    if (options.use_landmark_ids)
+    {
+        std::unique_lock lock(m_idMutex.m);
+        const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
+        if (it->second < p.landmarks.size())
+        {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
+            updateLandmarkAt(p, it->second, x, m, scratch);
+            return;
+        }
+        if (it->second != p.landmarks.size())
+            throw std::logic_error("known-association landmark tables diverged");
+        (void)inserted;
+    }
+    Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
+    if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
+    lm.born = lm.seen = static_cast<uint32_t>(m_steps);
+    p.newLandmarkStep = static_cast<uint32_t>(m_steps);
+    if (options.tentative_hits > 0)
+        p.tentative.push_back(static_cast<uint32_t>(p.landmarks.size()));
+    p.landmarks.push_back(lm);
+}
+
+namespace
+{
+TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rng)
+{
+    Eigen::LLT<Matrix3> llt(g.cov);
+    if (llt.info() != Eigen::Success) return g.mean;  // degenerate (e.g. no motion)
+    Vector3 n;
+    for (int i = 0; i < 3; i++) n[i] = rng.drawGaussian1D_normalized();
+    const Vector3 d = llt.matrixL() * n;
+    if (!d.allFinite()) return g.mean;  // overflow of an absurd covariance
+    return {g.mean.x + d[0], g.mean.y + d[1], wrapAngle(g.mean.phi + d[2])};
+}
+}  // namespace
+
+void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
+                                 const std::vector<Measurement>& measurements,
+                                 const std::vector<SensorView>& views,
+                                 mrpt::random::CRandomGenerator& rng, Scratch& scratch)
+{
+    scratch.seen.clear();
+    const Matrix3 J = composeJacobianIncrement(p.pose);
+    PoseGaussian pose;
+    pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
+    const Matrix3 noise = pose.cov;
+
+    double stepLogLik = 0;  // the log-likelihood of this step's measurements
+    switch (options.algorithm)
+    {
+        case Algorithm::FastSLAM1:
+        {
+            pose.mean = compose(p.pose, motion.sample(rng));
+            stepLogLik += closeLoop(p, pose, scratch);
+            p.pose = p.mean = pose.mean;
+            planScan(scratch, p, p.pose, nullptr, measurements, false);
+            for (const uint32_t j : scratch.order)
+            {
+                const Measurement& m = measurements[j];
+                const Association a = associateInScan(scratch, p, p.pose, nullptr, m, j, false);
+                if (notApplied(a, m, stepLogLik)) continue;
+                if (a.index < 0)
+                {
+                    addLandmark(p, p.pose, m, scratch);
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
+                stepLogLik +=
+                    isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a, scratch);
+                p.landmarks.modify(a.index,
+                                   [&](Landmark& lm)
+                                   {
+                                       updateLandmark(lm, a.pred, m.z, m.R);
+                                       scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
+                                       lm.seen = static_cast<uint32_t>(m_steps);
+                                   });
+                markSeen(p, a.index, scratch);
+            }
+            break;
+        }
+        case Algorithm::FastSLAM2:
+        {
+            // Proposal: the odometry prediction corrected by every associated measurement in
+            // turn; weight: each measurement's likelihood under the proposal so far.
+            pose.mean = compose(p.pose, motion.mean());
+            stepLogLik += closeLoop(p, pose, scratch);
+            auto& updates = scratch.updates;  // reused: no allocation once grown
+            updates.clear();
+            planScan(scratch, p, pose.mean, &pose.cov, measurements, false);
+            for (const uint32_t j : scratch.order)
+            {
+                const Measurement& m = measurements[j];
+                const Association a =
+                    associateInScan(scratch, p, pose.mean, &pose.cov, m, j, false);
+                if (notApplied(a, m, stepLogLik)) continue;
+                updates.emplace_back(a.index, &m);
+                if (a.index < 0)
+                {
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
+                if (isTentative(p, a.index))
+                {  // updated below, but not yet evidence about the pose
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
+                stepLogLik += weightOf(a, scratch);
+                correctPose(pose, a.pred, a.Q, m.z);
+            }
+            p.pose = sampleGaussian(pose, rng);
+            p.mean = pose.mean;
+            p.meanCov = pose.cov;
+            for (const auto& [index, m] : updates)
+            {
+                if (index < 0)
+                {
+                    addLandmark(p, p.pose, *m, scratch);
+                    continue;
+                }
+                updateLandmarkAt(p, index, p.pose, *m, scratch);
+            }
+            break;
+        }
+        case Algorithm::CESLAM:
+        case Algorithm::ACSLAM:
+        {
+            pose.mean = compose(p.pose, motion.sample(rng));
+            if (options.carry_pose_covariance)
+            {  // the last step's eq. 5 covariance, moved by the odometry (x' = x (+) u)
+                const TPose2D u = motion.mean();
+                const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
+                Matrix3 F = Matrix3::Identity();
+                F(0, 2) = -u.x * s - u.y * c;
+                F(1, 2) = u.x * c - u.y * s;
+                pose.cov += F * p.meanCov * F.transpose();
+            }
+            stepLogLik += closeLoop(p, pose, scratch);
+            const Matrix3* poseCov = options.pose_uncertainty_in_association ? &pose.cov : nullptr;
+            planScan(scratch, p, pose.mean, poseCov, measurements, true);
+            for (const uint32_t j : scratch.order)
+            {
+                const Measurement& m = measurements[j];
+                const Association a = associateInScan(scratch, p, pose.mean, poseCov, m, j, true);
+                if (notApplied(a, m, stepLogLik)) continue;
+                if (a.index < 0)
+                {
+                    addLandmark(p, pose.mean, m, scratch);
+                    stepLogLik += newLandmarkLogWeight(m);
+                    continue;
+                }
+                if (isTentative(p, a.index))
+                    stepLogLik += newLandmarkLogWeight(m);  // not yet evidence about the pose
+                else
+                {
+                    stepLogLik +=
+                        weightOf(a, scratch);  // eq. 3, at the pose before this correction
+                    correctPose(pose, a.pred, a.Q, m.z);
+                }
+                updateLandmarkAt(p, a.index, pose.mean, m, scratch);
+            }
+            p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
+                                                                   : sampleGaussian(pose, rng);
+            p.mean = pose.mean;
+            p.meanCov = pose.cov;
+            break;
+        }
+    }
+    // The pose the step mapped from: FastSLAM 1.0 and 2.0 map from the drawn pose, CESLAM and
+    // ACSLAM from the corrected mean.
+    const bool fromMean =
+        options.algorithm == Algorithm::CESLAM || options.algorithm == Algorithm::ACSLAM;
+    recordStep(p, fromMean ? p.mean : p.pose, noise, scratch);
+    logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
+    if (options.landmark_existence) scratch.prunedTotal += updateExistence(p, views, scratch);
+    if (options.tentative_hits > 0) scratch.prunedTotal += expireTentative(p, scratch);
+}
+
+void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)
+{
+    std::vector<size_t> sorted(indx);
+    std::sort(sorted.begin(), sorted.end());
+    if (!sorted.empty() && sorted.back() >= m_particles.size())
+        throw std::out_of_range("performSubstitution: particle index out of range");
+    CParticleList parts(sorted.size());
+    for (size_t i = 0; i < sorted.size(); i++)
+    {
+        CParticleData& src = m_particles[sorted[i]];
+        parts[i].log_w = src.log_w;
+        if (i + 1 == sorted.size() || sorted[i + 1] != sorted[i])
+            parts[i].d = std::move(src.d);  // its last use
+        else
+            parts[i].d = src.d;
+    }
+    m_particles = std::move(parts);
+}
+
+size_t FastSlamPdf::occupiedBins() const
+{
+    std::vector<std::array<int64_t, 3>> bins;
+    bins.reserve(m_particles.size());
+    for (const auto& p : m_particles)
+        bins.push_back({static_cast<int64_t>(std::floor(p.d.pose.x / options.kld_bin_xy)),
+                        static_cast<int64_t>(std::floor(p.d.pose.y / options.kld_bin_xy)),
+                        static_cast<int64_t>(std::floor(p.d.pose.phi / options.kld_bin_yaw))});
+    std::sort(bins.begin(), bins.end());
+    return static_cast<size_t>(std::unique(bins.begin(), bins.end()) - bins.begin());
+}
+
+size_t FastSlamPdf::nextParticleCount() const
+{
+    return nextParticleCount(effectiveSampleSize(logWeights()));
+}
+
+size_t FastSlamPdf::nextParticleCount(double ess) const
+{
+    const size_t M = m_particles.size();
+    switch (options.effectiveCountRule())
+    {
+        case CountRule::Ess:
+            return particleCountFromEss(ess, M, options.min_particles, options.max_particles);
+        case CountRule::Kld:
+            return particleCountFromKld(occupiedBins(), options.kld_epsilon, options.kld_z,
+                                        options.min_particles, options.max_particles);
+        default:
+            return M;
+    }
+}
+
+void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    const std::vector<double> logW = logWeights();
+    const double ess = effectiveSampleSize(logW);
+    const size_t M = logW.size();
+    if (options.resampling_schedule == ResamplingSchedule::WhenEssLow && ess >= pfOpts.BETA * M)
+        return;
+    const size_t n = nextParticleCount(ess);
+    const std::vector<size_t> indices =
+        options.resampling_selection == ResamplingSelection::Tournament
+            ? tournamentSelection(logW, n, options.tournament_size, m_rng)
+            : proportionalResampling(pfOpts.resamplingMethod, logW, n, m_rng);
+    performSubstitution(indices);
+    for (auto& p : m_particles) p.log_w = 0;
+}
+
+void FastSlamPdf::prediction_and_update_pfStandardProposal(
+    const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+    const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    if (!pfOpts.adaptiveSampleSize)
+        throw std::invalid_argument(
+            "[PF_options] adaptiveSampleSize must be true: acslam's PDF resamples itself "
+            "(MRPT 2.5.8's resampling leaves stale weights)");
+    if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
+    if (m_steps > 0) resample(pfOpts);
+    m_powFactor = pfOpts.powFactor;
+
+    auto odometry = action ? action->getBestMovementEstimation() : nullptr;
+    // MRPT ranks odometry by the determinant of its covariance and returns none when that is
+    // NaN: take the first, which MotionModel then rejects as not finite.
+    if (action && !odometry)
+        odometry = action->getActionByClass<mrpt::obs::CActionRobotMovement2D>();
+    const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
+    const std::vector<Measurement> measurements =
+        sf ? measurementsOf(*sf, &m_invalidMeasurements) : std::vector<Measurement>{};
+    if (options.landmark_existence && options.use_landmark_ids)
+        throw std::invalid_argument("landmark_existence needs use_landmark_ids = false");
+    const std::vector<SensorView> views =
+        sf && options.landmark_existence ? sensorViewsOf(*sf) : std::vector<SensorView>{};
+    std::vector<double> logWBefore = logWeights();
+    if (m_cellSize <= 0 && !measurements.empty())
+    {  // Grid cells: 1/8 of the sensor's range (a few cells per query, a few landmarks per
+       // cell: the fastest of 1/4, 1/8, 1/16, 1/32 on Victoria Park), fixed by the first
+       // measurement, which is every particle's first landmark.
+        const Measurement& m = measurements.front();
+        m_cellSize = (m.maxRange > 0 ? m.maxRange : 4 * m.z[0]) / 8;
+        if (!(m_cellSize >= 1e-3) || !std::isfinite(m_cellSize)) m_cellSize = 1.0;
+    }
+    updateClosureWindow(measurements);
+    screenClosures(motion);
+    const size_t n = m_particles.size();
+    if (options.num_threads == 0)
+    {
+        if (m_scratch.empty()) m_scratch.resize(1);
+        for (auto& p : m_particles)
+            updateParticle(p.d, p.log_w, motion, measurements, views, m_rng, m_scratch[0]);
+    }
+    else
+    {
+        // One random stream per particle slot, whatever thread runs it: the same output for
+        // every thread count.
+        while (m_slotRng.size() < n)
+            m_slotRng.emplace_back(m_seed ^
+                                   (0x9E3779B9u * static_cast<uint32_t>(m_slotRng.size() + 1)));
+        const size_t threads = std::min<size_t>(options.num_threads, n);
+        if (m_scratch.size() < threads) m_scratch.resize(threads);
+        std::vector<std::exception_ptr> errors(threads);
+        const auto work = [&](size_t t)
+        {
+            try
+            {
+                for (size_t i = t * n / threads; i < (t + 1) * n / threads; i++)
+                    updateParticle(m_particles[i].d, m_particles[i].log_w, motion, measurements,
+                                   views, m_slotRng[i], m_scratch[t]);
+            }
+            catch (...)
+            {
+                errors[t] = std::current_exception();
+            }
+        };
+        std::vector<std::thread> pool;
+        for (size_t t = 1; t < threads; t++) pool.emplace_back(work, t);
+        work(0);
+        for (auto& th : pool) th.join();
+        for (const auto& e : errors)
+            if (e) std::rethrow_exception(e);
+    }
+    recoverFromUnderflow(logWBefore);
+    m_closuresLastStep = {};
+    for (Scratch& sc : m_scratch)
+    {
+        m_prunedLandmarks += std::exchange(sc.prunedTotal, 0);
+        m_outliers += static_cast<double>(std::exchange(sc.outliers, 0)) / static_cast<double>(n);
+        m_nisSum += std::exchange(sc.nisSum, 0.0);
+        m_nisCount += std::exchange(sc.nisCount, 0);
+        m_closuresLastStep += std::exchange(sc.closures, {});
+    }
+    m_closures += m_closuresLastStep;
+    m_steps++;
+}
+
+void FastSlamPdf::recoverFromUnderflow(const std::vector<double>& logWBefore)
+{
+    // exp() of anything below this is 0 as a double: a linear-weight filter would be lost.
+    const double zero = std::log(std::numeric_limits<double>::denorm_min());
+    double bestFactor = -std::numeric_limits<double>::infinity();
+    bool anyFinite = false;
+    for (size_t i = 0; i < m_particles.size(); i++)
+    {
+        const double lw = m_particles[i].log_w;
+        if (std::isfinite(lw)) anyFinite = true;
+        const double factor = lw - logWBefore[i];
+        if (factor > bestFactor) bestFactor = factor;  // NaN compares false
+    }
+    if (!(bestFactor >= zero) || !anyFinite) m_underflowSteps++;
+    if (!anyFinite)
+        for (auto& p : m_particles) p.log_w = 0;  // nothing left to rank them by
+    else
+        for (auto& p : m_particles)
+            if (std::isnan(p.log_w)) p.log_w = -std::numeric_limits<double>::infinity();
+}
+
+void FastSlamPdf::prediction_and_update_pfOptimalProposal(
+    const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
+    const CParticleFilter::TParticleFilterOptions& pfOpts)
+{
+    prediction_and_update_pfStandardProposal(action, sf, pfOpts);
+}
+
+}  // namespace acslam
