@@ -67,3 +67,7 @@ add_test(NAME install_and_consume
 # made it or marked as a reference table, README.md at most 200 lines, relative links resolve.
 add_test(NAME docs_tables
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_tables.sh ${PROJECT_SOURCE_DIR})
+# The house by layer: every file of libacslam in its layer's folder, includes only within its
+# layer or downward (detail < filter < data < evaluation < app), none over 900 lines.
+add_test(NAME layering
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
