@@ -21,6 +21,8 @@ add_library(acslam
   src/data/Importers.cpp
   src/data/Simulator.cpp
   src/data/Calibration.cpp
+  src/data/Calibration_victoria_park.cpp
+  src/data/Calibration_mrclam.cpp
   # evaluation/: runs, metrics, MRPT's baselines, comparisons, figures
   src/evaluation/Metrics.cpp
   src/evaluation/MrptBaselines.cpp
