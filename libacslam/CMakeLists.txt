@@ -28,6 +28,8 @@ add_library(acslam
   src/evaluation/MrptBaselines.cpp
   src/evaluation/SlamRun.cpp
   src/evaluation/Compare.cpp
+  src/evaluation/Compare_report.cpp
+  src/evaluation/Compare_tables.cpp
   src/evaluation/Soak.cpp
   src/evaluation/Figures.cpp
   src/evaluation/RunMap.cpp
