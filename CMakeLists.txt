@@ -43,7 +43,7 @@ find_package(mrpt-gui 2.5 REQUIRED)     # LiveView.cpp: the window of run --live
 find_package(X11 REQUIRED)              # LiveView.cpp: is there a display (XOpenDisplay)
 find_package(mrpt-tclap 2.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # Figures.cpp only
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # evaluation/Figures*.cpp only
 
 add_subdirectory(libacslam)
 

@@ -32,6 +32,8 @@ add_library(acslam
   src/evaluation/Compare_tables.cpp
   src/evaluation/Soak.cpp
   src/evaluation/Figures.cpp
+  src/evaluation/Figures_map.cpp
+  src/evaluation/Figures_plot.cpp
   src/evaluation/RunMap.cpp
   src/evaluation/Interrupt.cpp
   # app/: the CLI as a class, its progress line and live view
@@ -57,7 +59,7 @@ target_include_directories(acslam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(acslam PUBLIC mrpt::slam mrpt::opengl mrpt::tclap Eigen3::Eigen)
 # The live view's window (LiveView.cpp) stays out of the public headers too.
 target_link_libraries(acslam PRIVATE mrpt::gui X11::X11)
-# OpenCV draws the figures (Figures.cpp) and stays out of the public headers.
+# OpenCV draws the figures (evaluation/Figures*.cpp) and stays out of the public headers.
 target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 install(TARGETS acslam EXPORT acslamTargets)
