@@ -27,6 +27,8 @@ add_library(acslam
   src/evaluation/Metrics.cpp
   src/evaluation/MrptBaselines.cpp
   src/evaluation/SlamRun.cpp
+  src/evaluation/SlamRun_config.cpp
+  src/evaluation/SlamRun_outputs.cpp
   src/evaluation/Compare.cpp
   src/evaluation/Compare_report.cpp
   src/evaluation/Compare_tables.cpp

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file SlamRun.cpp
- * @brief A whole SLAM run: configuration, the filter loop, metrics and output files.
+ * @brief One SLAM run as a library call: the inputs loaded, the method stepped over the rawlog
+ * (acslam's filter or one of MRPT's), the result evaluated against ground truth. Its
+ * configuration: SlamRun_config.cpp; its output files: SlamRun_outputs.cpp.
  */
 #include <acslam/data/GroundTruth.h>
 #include <acslam/evaluation/Metrics.h>
 #include <acslam/evaluation/SlamRun.h>
 #include <acslam/filter/Resampling.h>
-#include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/poses/CPosePDF.h>
@@ -14,222 +15,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "detail/cpu_time.h"
 #include "detail/errors.h"
-#include "detail/ini.h"
 
 namespace acslam
 {
 using mrpt::bayes::CParticleFilter;
 namespace
 {
-constexpr const char* kRunSection = "SLAM_App";
-constexpr const char* kPfSection = "PF_options";
-constexpr const char* kSlamSection = "FastSLAM";
-constexpr const char* kEkfSection = "MRPT_EKF";
-constexpr const char* kRbpfSection = "MRPT_RBPF";
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/** The [PF_options] keys acslam reads (MRPT's TParticleFilterOptions), in the order written. */
-const std::vector<detail::Option<CParticleFilter::TParticleFilterOptions>>& pfDeclarations()
-{
-    using O = CParticleFilter::TParticleFilterOptions;
-    using detail::option;
-    static const std::vector<detail::Option<O>> all{
-        option<O>(
-            "PF_algorithm", &O::PF_algorithm,
-            "pfStandardProposal | pfOptimalProposal: both run [FastSLAM] algorithm",
-            [](CParticleFilter::TParticleFilterAlgorithm a) {
-                return a == CParticleFilter::pfStandardProposal ||
-                       a == CParticleFilter::pfOptimalProposal;
-            },
-            "must be pfStandardProposal or pfOptimalProposal ([FastSLAM] algorithm picks the "
-            "algorithm)"),
-        option<O>("resamplingMethod", &O::resamplingMethod,
-                  "prMultinomial | prStratified | prSystematic | prResidual: the draw of "
-                  "[FastSLAM] resampling_selection = Proportional"),
-        option<O>(
-            "adaptiveSampleSize", &O::adaptiveSampleSize, "must be true: the PDF resamples itself",
-            [](bool v) { return v; },
-            "must be true: acslam's PDF resamples itself (MRPT 2.5.8's resampling leaves "
-            "stale weights)"),
-        option<O>(
-            "BETA", &O::BETA,
-            "[FastSLAM] resampling_schedule = WhenEssLow: resample when ESS < BETA * M",
-            [](double v) { return v >= 0 && v <= 1; }, "must be in [0, 1]"),
-        option<O>(
-            "powFactor", &O::powFactor,
-            "each step's measurement likelihood enters the weights raised to this power, "
-            "in (0, 1] (1: as is)",
-            [](double v) { return v > 0 && v <= 1; }, "must be in (0, 1]"),
-        option<O>("sampleSize", &O::sampleSize,
-                  "particles (a count rule's initial count, within min/max_particles)",
-                  detail::atLeastOne, "must be >= 1"),
-    };
-    return all;
-}
-
-/** The [MRPT_EKF] keys. */
-const std::vector<detail::Option<EkfSlamOptions>>& ekfDeclarations()
-{
-    using O = EkfSlamOptions;
-    using detail::nonNegative;
-    using detail::option;
-    static const std::vector<detail::Option<O>> all{
-        option<O>("hide_landmark_ids", &O::hide_landmark_ids,
-                  "true: landmarkID = -1, the EKF associates by itself"),
-        option<O>("use_jcbb", &O::use_jcbb,
-                  "data association: JCBB (true) or nearest neighbour (false)"),
-        option<O>("std_range", &O::std_range, "sensor range noise [m] (0: from the rawlog)",
-                  nonNegative, "must be >= 0"),
-        detail::degreesOption<O>("std_bearing_deg", &O::std_bearing,
-                                 "sensor bearing noise [deg] (0: from the rawlog)", nonNegative,
-                                 "must be >= 0"),
-    };
-    return all;
-}
-
-/** The [MRPT_RBPF] keys. */
-const std::vector<detail::Option<RbpfSlamOptions>>& rbpfDeclarations()
-{
-    using O = RbpfSlamOptions;
-    using detail::option;
-    using detail::positive;
-    static const std::vector<detail::Option<O>> all{
-        option<O>("particles", &O::particles, "MRPT RBPF: particles (fixed)", detail::atLeastOne,
-                  "must be >= 1"),
-        option<O>("grid_resolution", &O::grid_resolution, "MRPT RBPF: occupancy grid cell [m]",
-                  positive, "must be > 0"),
-        option<O>("insertion_lin_distance", &O::insertion_lin_distance,
-                  "MRPT RBPF: map update after this much motion [m]", positive, "must be > 0"),
-        option<O>("max_insertion_range", &O::max_insertion_range,
-                  "MRPT RBPF: scan ranges beyond are not mapped [m]", positive, "must be > 0"),
-    };
-    return all;
-}
-
 }  // namespace
-
-namespace
-{
-/** Every [SLAM_App] key, in the order they are written (paths: relative to the INI's folder). */
-const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
-{
-    using O = SlamRunOptions;
-    using detail::option;
-    using detail::positive;
-    static const std::vector<detail::Option<O>> all{
-        option<O>("rawlog", &O::rawlog, "input rawlog (relative paths: to this INI's folder)"),
-        option<O>("ground_truth", &O::ground_truth,
-                  "robot path: one row per step (x y z yaw pitch roll) or TUM (optional)"),
-        option<O>("ground_truth_format", &O::ground_truth_format,
-                  "Auto (TUM if the name ends in .tum) | RobotPath (a row per step) | TUM (by "
-                  "time)"),
-        option<O>("ground_truth_alignment", &O::ground_truth_alignment,
-                  "None (truth relative to its first step) | SE2 (fit the path onto it: GPS)"),
-        option<O>("ground_truth_max_gap", &O::ground_truth_max_gap,
-                  "TUM: steps between samples further apart are not evaluated [s]", positive,
-                  "must be > 0"),
-        option<O>("landmark_gate", &O::landmark_gate,
-                  "an estimated landmark farther than this from every true one is spurious [m]",
-                  positive, "must be > 0"),
-        option<O>("ground_truth_has_yaw", &O::ground_truth_has_yaw,
-                  "false: position-only truth (GPS), no yaw metrics"),
-        option<O>("ground_truth_landmarks", &O::ground_truth_landmarks,
-                  "true landmarks, x y z type 0 0 ID (optional), same frame as ground_truth"),
-        option<O>("reference_landmarks", &O::reference_landmarks,
-                  "landmarks of a reference solution, x y [ID] rows, in the frame of the first "
-                  "step (optional: compared with the map after an SE(2) fit only)"),
-        option<O>("initial_map", &O::initial_map,
-                  "landmarks every particle starts with, x y z type 0 0 ID, in the frame of the "
-                  "first step (optional: localization in a known map)"),
-        option<O>("initial_map_std", &O::initial_map_std,
-                  "position sigma of each initial_map landmark [m]", positive, "must be > 0"),
-        option<O>("random_seed", &O::random_seed, "seed of the filter's random stream"),
-        option<O>("method", &O::method,
-                  "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])"),
-        option<O>("estimate", &O::estimate,
-                  "BestParticle (heaviest particle, as the paper) | WeightedMean"),
-    };
-    return all;
-}
-}  // namespace
-
-void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
-                                        const std::string& s)
-{
-    detail::readAll(runDeclarations(), *this, c, s);
-    detail::requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
-                       "reference_landmarks", reference_landmarks,
-                       "give either ground_truth_landmarks or reference_landmarks, not both");
-    detail::requireKey(ground_truth_has_yaw || ground_truth_alignment == GroundTruthAlignment::SE2,
-                       s, "ground_truth_has_yaw", ground_truth_has_yaw,
-                       "position-only truth needs ground_truth_alignment = SE2");
-}
-
-void SlamRunOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
-{
-    detail::writeAll(runDeclarations(), *this, c, s);
-}
-
-SlamConfig::SlamConfig()
-{
-    pf.adaptiveSampleSize = true;
-    pf.sampleSize = 20;
-    pf.resamplingMethod = CParticleFilter::prSystematic;
-}
-
-SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const std::string& baseDir)
-{
-    SlamConfig cfg;
-    mrpt::config::CConfigFileMemory saved;
-    cfg.saveToIni(saved);
-    mrpt::config::CConfigFileMemory reparsed(saved.getContent());
-    for (const char* s : {kRunSection, kPfSection, kSlamSection, kEkfSection, kRbpfSection})
-        detail::rejectUnknownKeys(ini, reparsed, s, "see acslam-cli run --dump-defaults");
-
-    cfg.run.loadFromConfigFile(ini, kRunSection);
-    cfg.run.rawlog = detail::resolvePath(cfg.run.rawlog, baseDir);
-    cfg.run.ground_truth = detail::resolvePath(cfg.run.ground_truth, baseDir);
-    cfg.run.ground_truth_landmarks = detail::resolvePath(cfg.run.ground_truth_landmarks, baseDir);
-    cfg.run.reference_landmarks = detail::resolvePath(cfg.run.reference_landmarks, baseDir);
-    cfg.run.initial_map = detail::resolvePath(cfg.run.initial_map, baseDir);
-    detail::readAll(pfDeclarations(), cfg.pf, ini, kPfSection);
-    cfg.slam.loadFromConfigFile(ini, kSlamSection);
-    detail::readAll(ekfDeclarations(), cfg.ekf, ini, kEkfSection);
-    detail::readAll(rbpfDeclarations(), cfg.rbpf, ini, kRbpfSection);
-    if (cfg.slam.effectiveCountRule() != CountRule::Fixed)
-        detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
-                               cfg.pf.sampleSize <= cfg.slam.max_particles,
-                           kPfSection, "sampleSize", cfg.pf.sampleSize,
-                           "the count rule starts with sampleSize particles: must be within "
-                           "[FastSLAM] min_particles..max_particles");
-    return cfg;
-}
-
-void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const
-{
-    run.saveToConfigFile(ini, kRunSection);
-    detail::writeAll(pfDeclarations(), pf, ini, kPfSection);
-    slam.saveToConfigFile(ini, kSlamSection);
-    detail::writeAll(ekfDeclarations(), ekf, ini, kEkfSection);
-    detail::writeAll(rbpfDeclarations(), rbpf, ini, kRbpfSection);
-}
-
-std::string SlamConfig::methodName() const
-{
-    if (run.method == Method::MRPT_EKF) return "MRPT_EKF";
-    if (run.method == Method::MRPT_RBPF) return "MRPT_RBPF";
-    return mrpt::typemeta::TEnumType<Algorithm>::value2name(slam.algorithm);
-}
 
 std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
 {
@@ -645,167 +443,6 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
     if (!in.truth.empty()) in.truthFormat = "RobotPath";
     in.truthSource = "ground truth";
     return runSlam(config, in);
-}
-
-namespace
-{
-std::string num(double x)
-{
-    if (!std::isfinite(x)) return "null";
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.9g", x);
-    return buf;
-}
-std::string quoted(const std::string& s)
-{
-    std::string o = "\"";
-    for (char ch : s)
-    {
-        if (ch == '"' || ch == '\\') o += '\\';
-        o += ch;
-    }
-    return o + "\"";
-}
-}  // namespace
-
-std::string metricsJson(const SlamResult& r)
-{
-    using mrpt::typemeta::TEnumType;
-    const std::vector<std::pair<std::string, std::string>> kv = {
-        {"algorithm", quoted(r.config.methodName())},
-        {"seed", std::to_string(r.config.run.random_seed)},
-        {"rawlog", quoted(r.config.run.rawlog)},
-        {"rawlog_layout", quoted(r.layout)},
-        {"ground_truth", quoted(r.config.run.ground_truth)},
-        {"ground_truth_format", quoted(r.ground_truth_format)},
-        {"ground_truth_alignment",
-         quoted(TEnumType<GroundTruthAlignment>::value2name(r.config.run.ground_truth_alignment))},
-        {"evaluated_steps", std::to_string(r.evaluated_steps)},
-        {"alignment_x_m", num(r.alignment.x)},
-        {"alignment_y_m", num(r.alignment.y)},
-        {"alignment_yaw_deg", num(mrpt::RAD2DEG(r.alignment.phi))},
-        {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.run.estimate))},
-        {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
-        {"steps", std::to_string(r.steps.size())},
-        {"complete", r.complete ? "true" : "false"},
-        {"position_rmse_m", num(r.position_rmse_m)},
-        {"mean_position_error_m", num(r.mean_position_error_m)},
-        {"max_position_error_m", num(r.max_position_error_m)},
-        {"final_position_error_m", num(r.final_position_error_m)},
-        {"yaw_rmse_deg", num(r.yaw_rmse_deg)},
-        {"odometry_position_rmse_m", num(r.odometry_position_rmse_m)},
-        {"landmarks_estimated", std::to_string(r.landmarks.size())},
-        {"mean_particles", num(r.mean_particles)},
-        {"min_particles", std::to_string(r.min_particles)},
-        {"max_particles", std::to_string(r.max_particles)},
-        {"filter_cpu_s", num(r.filter_cpu_s)},
-        {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
-        {"max_step_cpu_s",
-         num(r.steps.empty() ? kNaN
-                             : std::max_element(r.steps.begin(), r.steps.end(),
-                                                [](const StepRecord& a, const StepRecord& b)
-                                                { return a.cpu_s < b.cpu_s; })
-                                   ->cpu_s)},
-        {"mean_nees", num(r.mean_nees)},
-        {"landmark_rmse_m", num(r.landmark_rmse_m)},
-        {"landmarks_matched", std::to_string(r.landmarks_matched)},
-        {"landmarks_missed", std::to_string(r.landmarks_missed)},
-        {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
-        {"map_fit_rmse_m", num(r.map_fit_rmse_m)},
-        {"map_fit_matched", std::to_string(r.map_fit_matched)},
-        {"map_fit_missed", std::to_string(r.map_fit_missed)},
-        {"map_fit_spurious", std::to_string(r.map_fit_spurious)},
-        {"peak_memory_mib", num(r.peak_memory_mib)},
-        {"invalid_measurements", std::to_string(r.invalid_measurements)},
-        {"underflow_steps", std::to_string(r.underflow_steps)},
-        {"outlier_measurements", num(r.outlier_measurements)},
-        {"mean_nis", num(r.mean_nis)},
-        {"closures_detected", std::to_string(r.closures.detected)},
-        {"closures_accepted", std::to_string(r.closures.accepted)},
-        {"closure_steps", std::to_string(std::count_if(r.steps.begin(), r.steps.end(),
-                                                       [](const StepRecord& s)
-                                                       { return s.closures.accepted > 0; }))},
-        {"mean_closure_jump_m",
-         num(r.closures.accepted ? r.closures.jump / static_cast<double>(r.closures.accepted)
-                                 : kNaN)},
-        {"landmarks_moved", std::to_string(r.closures.moved)},
-        {"landmarks_merged", std::to_string(r.closures.merged)},
-        {"note", quoted(r.note)},
-    };
-    std::string out = "{\n";
-    for (size_t i = 0; i < kv.size(); i++)
-        out +=
-            "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
-    return out + "}\n";
-}
-
-void writeRunOutputs(const SlamResult& r, const std::string& dir)
-{
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir))
-        throw std::runtime_error(dir + ": cannot create output directory");
-    const auto open = [&](const std::string& name)
-    {
-        std::ofstream f(dir + "/" + name);
-        if (!f) throw std::runtime_error(dir + "/" + name + ": cannot write");
-        return f;
-    };
-    char buf[256];
-    {
-        auto f = open("trajectory.tum");
-        f << "# t x y z qx qy qz qw (TUM); estimate of each step\n";
-        for (const auto& s : r.steps)
-        {
-            std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f 0 0 0 %.9f %.9f\n", s.time, s.pose.x,
-                          s.pose.y, std::sin(0.5 * s.pose.phi), std::cos(0.5 * s.pose.phi));
-            f << buf;
-        }
-    }
-    {
-        auto f = open("landmarks.txt");
-        f << "% x y cov_xx cov_xy cov_yy   (best particle's map, [m] and [m^2])\n";
-        for (const auto& lm : r.landmarks)
-        {
-            std::snprintf(buf, sizeof(buf), "%.9f %.9f %.9g %.9g %.9g\n", lm.mean[0], lm.mean[1],
-                          lm.cov(0, 0), lm.cov(0, 1), lm.cov(1, 1));
-            f << buf;
-        }
-    }
-    {
-        auto f = open("steps.csv");
-        f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m,std_x_m,"
-             "std_y_m,std_yaw_deg,closures_detected,closures_accepted,closure_jump_m,"
-             "landmarks_moved,landmarks_merged\n";
-        for (size_t k = 0; k < r.steps.size(); k++)
-        {
-            const auto& s = r.steps[k];
-            std::snprintf(buf, sizeof(buf), "%zu,%.6f,%zu,%.6g,%zu,%.9f,%.9f,%.9f,%.9f,", k, s.time,
-                          s.particles, s.ess, s.landmarks, s.cpu_s, s.pose.x, s.pose.y, s.pose.phi);
-            f << buf << (s.position_error_m ? num(*s.position_error_m) : "");
-            if (s.pose_cov)  // the estimate's standard deviations
-            {
-                const Matrix3& C = *s.pose_cov;
-                std::snprintf(buf, sizeof(buf), ",%.6g,%.6g,%.6g", std::sqrt(C(0, 0)),
-                              std::sqrt(C(1, 1)), mrpt::RAD2DEG(std::sqrt(C(2, 2))));
-                f << buf;
-            }
-            else
-                f << ",,,";
-            const ClosureStats& c = s.closures;  // jump: mean over the particles that closed
-            std::snprintf(buf, sizeof(buf), ",%zu,%zu,%.6g,%zu,%zu", c.detected, c.accepted,
-                          c.accepted ? c.jump / static_cast<double>(c.accepted) : 0.0, c.moved,
-                          c.merged);
-            f << buf << "\n";
-        }
-    }
-    open("metrics.json") << metricsJson(r);
-    {
-        mrpt::config::CConfigFileMemory ini;
-        r.config.saveToIni(ini);
-        open("config.ini") << "# The configuration of this run, every key explicit.\n"
-                           << ini.getContent();
-    }
 }
 
 }  // namespace acslam
