@@ -11,6 +11,7 @@ add_library(acslam
   src/filter/JointCompatibility.cpp
   src/filter/LoopClosure.cpp
   src/filter/FastSlamPdf.cpp
+  src/filter/FastSlamPdf_association.cpp
   src/filter/FastSlamPdf_TOptions.cpp
   src/filter/FastSlamPdf_map.cpp
   src/filter/FastSlamPdf_closure.cpp

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file FastSlamPdf_association.cpp
+ * @brief FastSlamPdf's data association: the gate (accepted(), gateRadii()), one landmark
+ * against a measurement (evaluateLandmark()), the best landmark of one measurement
+ * (associate()) and the exclusive assignment of a whole scan (planScan(), associateInScan());
+ * the weights of what is associated or not.
+ */
+#include <acslam/filter/FastSlamPdf.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numeric>
+#include <shared_mutex>
+
+namespace acslam
+{
+bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
+{
+    if (options.association_threshold_type == ThresholdType::Mahalanobis)
+        return mahalanobis2 <= options.association_threshold * options.association_threshold;
+    return logLik >= options.association_threshold;
+}
+
+double FastSlamPdf::weightOf(const Association& a, Scratch& scratch) const
+{
+    scratch.nisSum += a.ll.mahalanobis2;
+    scratch.nisCount++;
+    return robustLogLik(a.ll, options.likelihood_dof);
+}
+
+bool FastSlamPdf::notApplied(const Association& a, const Measurement& m, double& logLik) const
+{
+    if (a.outlier)
+        logLik += robustLogLik(a.ll, options.likelihood_dof);  // weighed all the same
+    else if (a.ambiguous)
+        logLik += newLandmarkLogWeight(m);  // as a measurement no landmark explains
+    return a.outlier || a.ambiguous;
+}
+
+double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
+{
+    if (options.association_threshold_type == ThresholdType::LogLikelihood)
+        return options.association_threshold;
+    // The likelihood of a measurement at the gate under the sensor noise alone:
+    GaussianLogLik atGate =
+        gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity());
+    atGate.logLik -= 0.5 * std::log(m.R.determinant());
+    return robustLogLik(atGate, options.likelihood_dof);
+}
+
+/* Why the radii are safe. Let p_s be the sensor position, z = (z_r, z_b) the measurement and
+ * c = p_s + z_r (cos(theta_s + z_b), sin(theta_s + z_b)) the point it measures. A landmark at
+ * range r and bearing b passes the gate only if nu^T S^-1 nu <= g^2 with nu = (z_r - r,
+ * wrap(z_b - b)) (for LogLikelihood, log N >= T gives nu^T S^-1 nu <= -2 T - 2 log(2 pi) -
+ * log det S, and det S >= det R), hence |nu_i| <= g sqrt(S_ii) (Cauchy-Schwarz), with
+ * S = H_m P H_m^T + R + H_x Sigma H_x^T. Bounds: |P| <= L (the tier's bound), and from the
+ * rows of predictMeasurement()'s Jacobians (|H_m range row| = 1, |H_m bearing row| = 1/r;
+ * H_x rows = (a, h) with |a| = 1 and |h| <= s for the range, |a| = 1/r and |h| <= 1 + s/r for
+ * the bearing, s = |sensor offset|), h_x Sigma h_x^T <= Lxy |a|^2 + 2 C |a| |h| + Spp h^2,
+ * where Lxy bounds the xy block (Gershgorin), C the xy-phi cross terms and Spp = |Sigma_pp|:
+ *   |z_r - r| <= dr = g sqrt(L + R_rr + Lxy + 2 C s + Spp s^2), so r <= rMax = z_r + dr;
+ *   r |wrap(z_b - b)| <= g sqrt(L + r^2 R_bb + Lxy + 2 C (r + s) + Spp (r + s)^2), largest
+ *   at r = rMax: lateral.
+ * The landmark lies within |z_r - r| + 2 r |sin(delta/2)| <= dr + lateral of c. The visibility
+ * check of CESLAM/ACSLAM only rejects more. A relative margin covers rounding. */
+bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov,
+                            const Measurement& m,
+                            std::array<double, SharedLandmarkMap::kTiers>& radius) const
+{
+    const double T = options.association_threshold;
+    double g2 = options.association_threshold_type == ThresholdType::Mahalanobis
+                    ? T * T
+                    : -2 * T - 2 * std::log(2 * M_PI) - std::log(m.R.determinant());
+    if (std::isnan(g2)) return false;
+    g2 = std::max(g2, mrpt::square(options.new_landmark_threshold));  // no-man's-land too
+    const double g = std::sqrt(std::max(g2, 0.0));
+    double Lxy = 0, C = 0, Spp = 0;
+    if (poseCov)
+    {
+        const Matrix3& P = *poseCov;
+        Lxy = std::max(std::abs(P(0, 0)), std::abs(P(1, 1))) +
+              std::max(std::abs(P(0, 1)), std::abs(P(1, 0)));
+        C = std::max(std::hypot(P(0, 2), P(1, 2)), std::hypot(P(2, 0), P(2, 1)));
+        Spp = std::abs(P(2, 2));
+    }
+    const double s = std::hypot(m.sensor.x, m.sensor.y), zr = m.z[0];
+    if (!(zr >= 0)) return false;
+    for (int t = 0; t < SharedLandmarkMap::kTiers; t++)
+    {
+        const double L = map.tierBound(t);
+        if (L < 0) continue;  // empty tier
+        const double dr = g * std::sqrt(L + m.R(0, 0) + Lxy + 2 * C * s + Spp * s * s);
+        const double rMax = zr + dr, rs = rMax + s;
+        const double lateral =
+            g * std::sqrt(L + rMax * rMax * m.R(1, 1) + Lxy + 2 * C * rs + Spp * rs * rs);
+        radius[t] = (dr + lateral) * (1 + 1e-3);
+        if (!std::isfinite(radius[t])) return false;
+    }
+    return true;
+}
+
+bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const TPose2D& x,
+                                   const Matrix3* poseCov, const Measurement& m, size_t i,
+                                   bool checkVisibility, Association& out) const
+{
+    const Landmark& lm = p.landmarks[i];
+    const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
+    const Matrix2 Q = innovationCovariance(lm, pred, m.R);
+    Matrix2 S = Q;
+    if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
+    if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
+    {
+        const double k = options.visibility_margin_sigma;
+        const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
+        if (pred.z[0] + dr < m.minRange) return false;
+        if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return false;
+        if (m.halfFov < M_PI && std::abs(pred.z[1]) - db > m.halfFov) return false;
+    }
+    out = {static_cast<int>(i), pred, Q, gaussianLogLik2(innovation(m.z, pred.z), S)};
+    return true;
+}
+
+FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
+                                                const TPose2D& x, const Matrix3* poseCov,
+                                                const Measurement& m, bool checkVisibility,
+                                                uint32_t measurement) const
+{
+    Association best;
+    double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
+    // Unknown IDs: no landmark accepted, but one within new_landmark_threshold: ambiguous.
+    const auto finish = [&]
+    {
+        best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
+        return best;
+    };
+    const auto evaluate = [&](size_t i)
+    {
+        Association a;
+        if (!evaluateLandmark(p, x, poseCov, m, i, checkVisibility, a)) return;
+        nearest2 = std::min(nearest2, a.ll.mahalanobis2);
+        if (!accepted(a.ll.logLik, a.ll.mahalanobis2)) return;
+        if (measurement != kNoPairs)
+            scratch.pairs.push_back({a.ll.logLik, measurement, static_cast<uint32_t>(i)});
+        if (a.ll.logLik > best.ll.logLik) best = a;
+    };
+    if (options.use_landmark_ids)
+    {
+        size_t index = SIZE_MAX;
+        {
+            const std::shared_lock lock(m_idMutex.m);
+            const auto it = m_idToIndex.find(m.id);
+            if (it != m_idToIndex.end()) index = it->second;
+        }
+        if (index < p.landmarks.size())
+        {
+            evaluateLandmark(p, x, poseCov, m, index, false, best);
+            const double g = options.known_id_gate;
+            best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
+            scratch.outliers += best.outlier;
+        }
+        return best;
+    }
+    std::array<double, SharedLandmarkMap::kTiers> radius{};
+    if (p.landmarks.cellSize() <= 0 || !gateRadii(p.landmarks, poseCov, m, radius))
+    {
+        for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i);
+        return finish();
+    }
+    const TPose2D sw = compose(x, m.sensor);
+    const double a = sw.phi + m.z[1];
+    const double cx = sw.x + m.z[0] * std::cos(a), cy = sw.y + m.z[0] * std::sin(a);
+    const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
+    for (double& r : radius) r += pad;
+    p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
+    for (const uint32_t i : scratch.candidates) evaluate(i);  // ascending: ties as before
+    return finish();
+}
+
+void FastSlamPdf::planScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
+                           const Matrix3* poseCov, const std::vector<Measurement>& measurements,
+                           bool checkVisibility) const
+{
+    const auto n = static_cast<uint32_t>(measurements.size());
+    scratch.order.resize(n);
+    std::iota(scratch.order.begin(), scratch.order.end(), 0u);
+    scratch.plan.clear();
+    if (!options.exclusive_association || options.use_landmark_ids || n < 2) return;
+    // Every gated (measurement, landmark) pair at the prior pose, then the most likely first:
+    // each measurement and each landmark used at most once.
+    scratch.pairs.clear();
+    scratch.plan.assign(n, Association{});
+    for (uint32_t j = 0; j < n; j++)
+        scratch.plan[j] = associate(scratch, p, x, poseCov, measurements[j], checkVisibility, j);
+    std::stable_sort(scratch.pairs.begin(), scratch.pairs.end(),
+                     [](const Pair& a, const Pair& b) { return a.logLik > b.logLik; });
+    // plan[j].index: the landmark assigned (the rest of plan[j] is re-evaluated when applied);
+    // -1: none left for it, a new landmark (or ambiguous, as associate() found).
+    for (Association& a : scratch.plan) a.index = -1;
+    scratch.assignedLogLik.assign(n, -std::numeric_limits<double>::infinity());
+    scratch.taken.clear();
+    for (const Pair& q : scratch.pairs)
+    {
+        if (scratch.plan[q.measurement].index >= 0 ||
+            std::find(scratch.taken.begin(), scratch.taken.end(), q.landmark) !=
+                scratch.taken.end())
+            continue;
+        scratch.plan[q.measurement].index = static_cast<int>(q.landmark);
+        scratch.assignedLogLik[q.measurement] = q.logLik;
+        scratch.taken.push_back(q.landmark);
+    }
+    // The most confident first: in FastSLAM 2.0 and CESLAM each one corrects the pose for the
+    // next.
+    std::stable_sort(scratch.order.begin(), scratch.order.end(),
+                     [&](uint32_t a, uint32_t b)
+                     { return scratch.assignedLogLik[a] > scratch.assignedLogLik[b]; });
+}
+
+FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const FastSlamParticle& p,
+                                                      const TPose2D& x, const Matrix3* poseCov,
+                                                      const Measurement& m, uint32_t j,
+                                                      bool checkVisibility) const
+{
+    if (scratch.plan.empty()) return associate(scratch, p, x, poseCov, m, checkVisibility);
+    const Association& planned = scratch.plan[j];
+    if (planned.index < 0) return planned;
+    Association a;  // the planned landmark, predicted from the pose as corrected so far
+    evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a);
+    return a;
+}
+
+}  // namespace acslam
