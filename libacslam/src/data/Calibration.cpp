@@ -60,8 +60,7 @@ namespace
 constexpr double kMadToSigma = 1.4826;  //!< robust sigma = 1.4826 x MAD (Gaussian)
 }  // namespace
 
-using detail::calibration::medianOf;
-using detail::calibration::squared;
+using namespace detail::calibration;  // what the calibrations share: calibration_internal.h
 
 SampleStats describe(std::vector<double> v, double trim)
 {

@@ -28,13 +28,7 @@ using detail::integerIn;
 using detail::number;
 using detail::requireColumns;
 using detail::requireIncreasing;
-using detail::calibration::fixed;
-using detail::calibration::kNaN;
-using detail::calibration::percent;
-using detail::calibration::requireFolder;
-using detail::calibration::requireOption;
-using detail::calibration::squared;
-using detail::calibration::Table;
+using namespace detail::calibration;  // what the calibrations share: calibration_internal.h
 
 namespace
 {

@@ -20,13 +20,7 @@
 namespace acslam
 {
 using detail::inDir;
-using detail::calibration::fixed;
-using detail::calibration::medianOf;
-using detail::calibration::percent;
-using detail::calibration::requireFolder;
-using detail::calibration::requireOption;
-using detail::calibration::squared;
-using detail::calibration::Table;
+using namespace detail::calibration;  // what the calibrations share: calibration_internal.h
 
 namespace
 {

@@ -28,15 +28,7 @@
 
 namespace acslam
 {
-using detail::compare::appendCsv;
-using detail::compare::fileSafe;
-using detail::compare::kRunColumns;
-using detail::compare::kStepColumns;
-using detail::compare::num;
-using detail::compare::readWhole;
-using detail::compare::saveMapFigure;
-using detail::compare::splitCsv;
-using detail::compare::writeFile;
+using namespace detail::compare;  // what the parts of Compare share: compare_internal.h
 
 namespace
 {

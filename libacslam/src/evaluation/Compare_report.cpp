@@ -188,18 +188,7 @@ std::string readWhole(const std::string& path)
 }
 }  // namespace detail::compare
 
-using detail::compare::appendCsv;
-using detail::compare::fileSafe;
-using detail::compare::kNaN;
-using detail::compare::kRunColumns;
-using detail::compare::loadMapFigure;
-using detail::compare::readCsv;
-using detail::compare::runColumn;
-using detail::compare::Stat;
-using detail::compare::Table;
-using detail::compare::toDouble;
-using detail::compare::writeFile;
-using detail::compare::writeTables;
+using namespace detail::compare;  // what the parts of Compare share: compare_internal.h
 
 namespace
 {

@@ -144,8 +144,7 @@ void drawPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Sca
 }
 }  // namespace detail::figures
 
-using detail::figures::Axis;
-using detail::figures::makeAxis;
+using namespace detail::figures;  // the canvas: figures_internal.h
 
 Rgb seriesColour(size_t i)
 {

@@ -19,22 +19,7 @@
 
 namespace acslam
 {
-using detail::figures::ascii;
-using detail::figures::bgr;
-using detail::figures::drawPolyline;
-using detail::figures::finite;
-using detail::figures::fixedLength;
-using detail::figures::fixedPoint;
-using detail::figures::Font;
-using detail::figures::kFont;
-using detail::figures::kFrame;
-using detail::figures::kShift;
-using detail::figures::kText;
-using detail::figures::kTitleFont;
-using detail::figures::kWhite;
-using detail::figures::niceFloor;
-using detail::figures::runs;
-using detail::figures::writePng;
+using namespace detail::figures;  // the canvas: figures_internal.h
 
 namespace
 {

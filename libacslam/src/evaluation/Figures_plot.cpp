@@ -19,25 +19,7 @@
 
 namespace acslam
 {
-using detail::figures::ascii;
-using detail::figures::Axis;
-using detail::figures::bgr;
-using detail::figures::drawPolyline;
-using detail::figures::finite;
-using detail::figures::fixedLength;
-using detail::figures::fixedPoint;
-using detail::figures::Font;
-using detail::figures::kFont;
-using detail::figures::kFrame;
-using detail::figures::kGrid;
-using detail::figures::kShift;
-using detail::figures::kSub;
-using detail::figures::kTitleFont;
-using detail::figures::kWhite;
-using detail::figures::makeAxis;
-using detail::figures::runs;
-using detail::figures::tint;
-using detail::figures::writePng;
+using namespace detail::figures;  // the canvas: figures_internal.h
 
 namespace
 {
