@@ -2,6 +2,7 @@
 # CTest: `cmake --install` of this build into a temporary prefix, then a project outside the
 # tree (tests/consumer) that calls find_package(acslam) is configured, built and run: it
 # replays MRPT's kf-slam demo through acslam::FastSlamPdf and mrpt::bayes::CParticleFilter.
+# First the installed headers are checked against libacslam/include (the same layer folders).
 # Usage: install_consumer.sh CMAKE BUILD_DIR SOURCE_DIR CXX_COMPILER SANITIZE(ON|OFF)
 set -euo pipefail
 cmake=$1 build=$2 src=$3 cxx=$4 sanitize=$5
@@ -14,6 +15,11 @@ trap 'rm -rf "$work"' EXIT
 for f in acslamConfig.cmake acslamConfigVersion.cmake acslamTargets.cmake; do
     find "$work/prefix" -name "$f" | grep -q . || { echo "FAIL: no $f installed"; exit 1; }
 done
+# The installed headers mirror the source tree's, layer folders included (acslam/filter/...).
+want=$(cd "$src/libacslam/include" && find acslam -type f | LC_ALL=C sort)
+got=$(cd "$work/prefix/include" 2>/dev/null && find acslam -type f | LC_ALL=C sort || true)
+[ "$want" = "$got" ] || { echo "FAIL: installed headers differ from libacslam/include:";
+                          diff <(echo "$want") <(echo "$got"); exit 1; }
 flags=()
 if [ "$sanitize" = ON ]; then  # the installed library is instrumented: so must the program be
     flags+=("-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-omit-frame-pointer"
