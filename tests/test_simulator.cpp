@@ -234,6 +234,9 @@ TEST_CASE("simulator INI errors name the key", "[simulator][bad-input]")
                       Contains("[Simulator] std_rnage: unknown key"));
     CHECK_THROWS_WITH(load("commands = fly 1\n"), Contains("[Simulator] commands"));
     CHECK_THROWS_WITH(load("commands = forward 1 x0\n"), Contains("repeat count"));
+    CHECK_THROWS_WITH(load("commands = forward 1 x1e35\n"), Contains("repeat count"));
+    CHECK_THROWS_WITH(load("landmark_boxes = 0 0 1 1 1e35\ncommands = forward 1\n"),
+                      Contains("[Simulator] landmark_boxes"));
     CHECK_THROWS_WITH(load("commands = forward one\n"), Contains("'one' is not a finite number"));
     CHECK_THROWS_WITH(load("landmark_boxes = 0 0 1\ncommands = forward 1\n"),
                       Contains("[Simulator] landmark_boxes"));

@@ -411,6 +411,10 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
             if (!filled.empty())
             {
                 const double t0 = filled.back().time, gap = s.time - t0;
+                if (!(gap / o.max_step_interval_s <= 1e6))
+                    throw std::runtime_error(measPath + ": a gap of " + number(gap) +
+                                             " s between measurements at " + number(t0) +
+                                             " s (corrupt time stamps?)");
                 const auto extra = static_cast<size_t>(std::ceil(gap / o.max_step_interval_s)) - 1;
                 for (size_t i = 1; i <= extra; i++)
                 {

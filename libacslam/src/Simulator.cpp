@@ -227,9 +227,10 @@ const std::vector<Declaration>& declarations()
                          readNumberList(c, s, "landmark_boxes", 5, "min_x min_y max_x max_y count"))
                     {
                         detail::requireKey(
-                            b[2] >= b[0] && b[3] >= b[1] && b[4] >= 0 && b[4] == std::floor(b[4]),
+                            b[2] >= b[0] && b[3] >= b[1] && b[4] >= 0 && b[4] <= 1e6 &&
+                                b[4] == std::floor(b[4]),
                             s, "landmark_boxes", c.read_string(s, "landmark_boxes", ""),
-                            "each box needs max >= min and a non-negative integer count");
+                            "each box needs max >= min and an integer count in 0..1000000");
                         o.landmark_boxes.push_back(
                             {b[0], b[1], b[2], b[3], static_cast<unsigned>(b[4])});
                     }
@@ -267,8 +268,8 @@ const std::vector<Declaration>& declarations()
                             requireKey(w[2].size() > 1 && w[2][0] == 'x', s, "commands", cmd,
                                        "a repeat count is written xN, e.g. x40");
                             const double n = toNumber(w[2].substr(1), s, "commands", cmd);
-                            requireKey(n >= 1 && n == std::floor(n), s, "commands", cmd,
-                                       "a repeat count must be a positive integer");
+                            requireKey(n >= 1 && n <= 1e9 && n == std::floor(n), s, "commands", cmd,
+                                       "a repeat count must be an integer in 1..1000000000");
                             k.repeat = static_cast<unsigned>(n);
                         }
                         o.commands.push_back(k);
