@@ -15,6 +15,8 @@
 #include <numeric>
 #include <shared_mutex>
 
+#include <Eigen/LU>
+
 namespace acslam
 {
 bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
