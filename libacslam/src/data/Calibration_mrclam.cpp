@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "data/detail/calibration_internal.h"
+#include "data/detail/mrclam_files.h"
 #include "data/detail/odometry.h"
 #include "data/detail/raw_files.h"
 #include "data/detail/text_rows.h"
@@ -32,7 +33,7 @@ using namespace detail::calibration;  // what the calibrations share: calibratio
 
 namespace
 {
-constexpr int kRobots = 5;  //!< subjects 1..5 are robots, the rest landmarks
+using detail::kMrclamRobots;
 
 struct Velocity
 {
@@ -47,40 +48,11 @@ struct MeasurementRow
     size_t line;
 };
 
-std::map<long long, int> readBarcodes(const std::string& dir)
-{
-    const std::string path = inDir(dir, "Barcodes.dat");
-    std::map<long long, int> subjectOf;
-    detail::forEachRow(
-        path,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 2, "subject barcode", path, line);
-            const long long subject = integerIn(v[0], 1, 1000000, "subject", path, line);
-            const long long barcode = integerIn(v[1], 0, 1000000, "barcode", path, line);
-            if (!subjectOf.emplace(barcode, static_cast<int>(subject)).second)
-                throw std::runtime_error(at(path, line) + "barcode " + std::to_string(barcode) +
-                                         " listed twice");
-        });
-    if (subjectOf.empty()) throw std::runtime_error(path + ": no rows");
-    return subjectOf;
-}
-
 std::map<int, Vector2> readLandmarks(const std::string& dir)
 {
-    const std::string path = inDir(dir, "Landmark_Groundtruth.dat");
     std::map<int, Vector2> out;
-    detail::forEachRow(path,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 5, "subject x y x_std y_std", path, line);
-                           const auto subject = static_cast<int>(integerIn(
-                               v[0], kRobots + 1, 1000000, "landmark subject", path, line));
-                           if (!out.emplace(subject, Vector2(v[1], v[2])).second)
-                               throw std::runtime_error(at(path, line) + "subject " +
-                                                        std::to_string(subject) + " listed twice");
-                       });
-    if (out.empty()) throw std::runtime_error(path + ": no rows");
+    for (const auto& l : detail::readMrclamLandmarks(dir))
+        out.emplace(l.subject, Vector2(l.x, l.y));
     return out;
 }
 
@@ -331,7 +303,7 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
     for (size_t i = 0; i < o.robots.size(); i++)
     {
         requireOption(
-            o.robots[i] >= 1 && o.robots[i] <= kRobots,
+            o.robots[i] >= 1 && o.robots[i] <= kMrclamRobots,
             "MRCLAM calibration: robot " + std::to_string(o.robots[i]) + " is not in 1..5");
         for (size_t j = 0; j < i; j++)
             requireOption(
@@ -357,7 +329,7 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
 
     MrclamCalibration out;
     out.options = o;
-    const auto subjectOf = readBarcodes(o.dir);
+    const auto subjectOf = detail::readMrclamBarcodes(o.dir);
     const auto landmarks = readLandmarks(o.dir);
     std::vector<RobotData> robots;
     for (const int r : o.robots)
@@ -387,7 +359,7 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
                 c.unknown++;
                 continue;
             }
-            if (it->second <= kRobots)
+            if (it->second <= kMrclamRobots)
             {
                 c.robots++;
                 continue;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "data/detail/mrclam_files.h"
 #include "data/detail/odometry.h"
 #include "data/detail/raw_files.h"
 #include "data/detail/text_rows.h"
@@ -223,7 +224,7 @@ VictoriaParkImport importVictoriaPark(const VictoriaParkImportOptions& o)
 // ------------------------------------------------------------------ UTIAS MRCLAM
 namespace
 {
-constexpr int kRobots = 5;  //!< subjects 1..5 are robots, the rest landmarks
+using detail::kMrclamRobots;
 
 struct Velocity
 {
@@ -247,7 +248,7 @@ TPose2D interpolate(const std::vector<StampedPose>& gt, double t)
 
 MrclamImport importMrclam(const MrclamImportOptions& o)
 {
-    requireOption(o.robot >= 1 && o.robot <= kRobots,
+    requireOption(o.robot >= 1 && o.robot <= kMrclamRobots,
                   "MRCLAM import: robot " + std::to_string(o.robot) + " is not in 1..5");
     requireOption(!o.dir.empty(), "MRCLAM import: no folder given");
     requireOption(std::isfinite(o.std_range_m) && o.std_range_m > 0,
@@ -268,42 +269,10 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
     MrclamImport out;
     const std::string robot = "Robot" + std::to_string(o.robot);
 
-    // Barcode -> subject.
-    const std::string barcodePath = inDir(o.dir, "Barcodes.dat");
-    std::map<long long, int> subjectOf;
-    std::set<long long> subjects;
-    detail::forEachRow(
-        barcodePath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 2, "subject barcode", barcodePath, line);
-            const long long subject = integerIn(v[0], 1, 1000000, "subject", barcodePath, line);
-            const long long barcode = integerIn(v[1], 0, 1000000, "barcode", barcodePath, line);
-            if (!subjectOf.emplace(barcode, static_cast<int>(subject)).second ||
-                !subjects.insert(subject).second)
-                throw std::runtime_error(at(barcodePath, line) + "subject " +
-                                         std::to_string(subject) + " or barcode " +
-                                         std::to_string(barcode) + " listed twice");
-        });
-    if (subjectOf.empty()) throw std::runtime_error(barcodePath + ": no rows");
-
-    // Surveyed landmarks (world frame for now).
-    const std::string lmPath = inDir(o.dir, "Landmark_Groundtruth.dat");
-    std::vector<TrueLandmark> landmarks;
-    detail::forEachRow(
-        lmPath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 5, "subject x y x_std y_std", lmPath, line);
-            const long long subject =
-                integerIn(v[0], kRobots + 1, 1000000, "landmark subject", lmPath, line);
-            for (const auto& l : landmarks)
-                if (l.id == subject)
-                    throw std::runtime_error(at(lmPath, line) + "subject " +
-                                             std::to_string(subject) + " listed twice");
-            landmarks.push_back({v[1], v[2], static_cast<int64_t>(subject)});
-        });
-    if (landmarks.empty()) throw std::runtime_error(lmPath + ": no rows");
+    const std::map<long long, int> subjectOf = detail::readMrclamBarcodes(o.dir);
+    std::vector<TrueLandmark> landmarks;  // world frame for now
+    for (const auto& l : detail::readMrclamLandmarks(o.dir))
+        landmarks.push_back({l.x, l.y, static_cast<int64_t>(l.subject)});
 
     // Odometry and Vicon.
     const std::string odoPath = inDir(o.dir, robot + "_Odometry.dat");
@@ -354,9 +323,10 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
                 throw std::runtime_error(at(measPath, line) + "range " + number(v[2]) +
                                          " m is not positive");
             const auto it = subjectOf.find(barcode);
-            const auto unknown = [&] {
+            const auto unknown = [&]
+            {
                 return at(measPath, line) + "barcode " + std::to_string(barcode) + " is not in " +
-                       barcodePath;
+                       inDir(o.dir, "Barcodes.dat");
             };
             if (it == subjectOf.end() && o.unknown_barcodes == UnknownBarcodePolicy::Error)
                 throw std::runtime_error(unknown());
@@ -373,7 +343,7 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
                 keep = o.unknown_barcodes == UnknownBarcodePolicy::Clutter;
                 out.warnings.push_back(unknown() + (keep ? " (kept as clutter)" : " (dropped)"));
             }
-            else if (it->second <= kRobots)
+            else if (it->second <= kMrclamRobots)
             {
                 out.robotMeasurements++;
                 keep = o.robots_as_clutter;
