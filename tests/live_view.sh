@@ -107,10 +107,20 @@ wait "$pid" || rc=$?
 # --- closing the window stops the run -------------------------------------------------------
 # 2000 particles of FastSLAM 2.0: seconds of work, so the window, closed half a second after it
 # appears, closes mid-run.
-"$cli" run --rawlog "$rawlog" --out "$work/closed" --live --algorithm FastSLAM2 \
-    --set "PF_options.sampleSize 2000" >"$work/out.txt" 2>"$work/err.txt" &
-pid=$!
-python3 "$src/tests/x11_close_window.py" "acslam: " 120 0.5 || fail "no live view window to close"
+# On a loaded machine the window has once failed to appear (seen once in CI): the run's output
+# is then printed and the run tried once more, so that the check below is still made.
+for attempt in 1 2; do
+    rm -rf "$work/closed"
+    "$cli" run --rawlog "$rawlog" --out "$work/closed" --live --algorithm FastSLAM2 \
+        --set "PF_options.sampleSize 2000" >"$work/out.txt" 2>"$work/err.txt" &
+    pid=$!
+    if python3 "$src/tests/x11_close_window.py" "acslam: " 60 0.5 "$pid"; then break; fi
+    kill "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    echo "attempt $attempt: no live view window to close; the run printed:"
+    cat "$work/out.txt" "$work/err.txt"
+    [ "$attempt" = 1 ] || fail "no live view window to close"
+done
 rc=0
 wait "$pid" || rc=$?
 [ "$rc" -eq 130 ] || { cat "$work/err.txt"; fail "closing the window: exit $rc, expected 130"; }

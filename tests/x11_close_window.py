@@ -3,10 +3,11 @@
 # does when its close button is clicked (a WM_DELETE_WINDOW message), waiting up to TIMEOUT
 # seconds for the window to appear, then DELAY seconds more. Only libX11, through ctypes: no
 # window manager, no extra package. Exit 0 once sent, 1 if no such window appeared, 2 without a
-# display.
-# Usage: x11_close_window.py PREFIX [TIMEOUT_S [DELAY_S]]
+# display, 3 if process PID (when given) ended before its window appeared.
+# Usage: x11_close_window.py PREFIX [TIMEOUT_S [DELAY_S [PID]]]
 import ctypes
 import ctypes.util
+import os
 import sys
 import time
 
@@ -57,12 +58,29 @@ def find(d, prefix):
 prefix = sys.argv[1]
 timeout = float(sys.argv[2]) if len(sys.argv) > 2 else 30
 delay = float(sys.argv[3]) if len(sys.argv) > 3 else 0
+pid = int(sys.argv[4]) if len(sys.argv) > 4 else None
+
+
+def alive():
+    """Whether the watched process still runs (always, without a PID)."""
+    if pid is None:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat") as f:  # a zombie (ended, not yet reaped) counts as ended
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
 d = x.XOpenDisplay(None)
 if not d:
     sys.exit(2)
 until = time.monotonic() + timeout
 win = find(d, prefix)
 while win is None and time.monotonic() < until:
+    if not alive():
+        print(f"process {pid} ended before a window named {prefix}... appeared", file=sys.stderr)
+        sys.exit(3)
     time.sleep(0.05)
     win = find(d, prefix)
 if win is None:

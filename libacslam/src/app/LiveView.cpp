@@ -89,8 +89,10 @@ struct LiveView::Impl
     {
         if (!window) return;
         showLastFrame();
-        // A swap posted just before the window closed may still run: it uses this object.
-        waitFor([&] { return !isPosted(); }, 1.0);
+        // A swap posted just before the window closed may still run: it uses this object, so
+        // it must have run before this object goes (the GUI thread runs it within milliseconds
+        // unless the machine is loaded; the cap only guards against a GUI thread that is gone).
+        waitFor([&] { return !isPosted(); }, 30.0);
         window.reset();
     }
 
@@ -259,7 +261,7 @@ LiveView::LiveView(const RunInputs& inputs, const std::string& title,
     // Not open at once: not created. Closed while its OpenGL context is made: by the user,
     // whose run then stops at its first step.
     const bool created = m->window->isOpen();
-    if (!created || (!m->window->wait_for_GL_context(10.0) && m->window->isOpen()))
+    if (!created || (!m->window->wait_for_GL_context(30.0) && m->window->isOpen()))
     {
         m->window.reset();
         throw std::runtime_error(std::string("--live: MRPT could not open its 3D window on "
