@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -141,24 +142,29 @@ std::string signalName(int signal)
     return signal > 0 ? "signal " + std::to_string(signal) : "interrupt";
 }
 
+/** The integer `text` given to `option`, in lo..hi; else "OPTION TEXT: not a WHAT". */
+long long parseInteger(const std::string& option, const std::string& text, long long lo,
+                       long long hi, const char* what)
+{
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || v < lo || v > hi)
+        throw std::invalid_argument(option + " " + text + ": not a " + what);
+    return v;
+}
+
 std::optional<uint32_t> parseSeed(TCLAP::ValueArg<std::string>& arg)
 {
     if (!arg.isSet()) return std::nullopt;
-    char* end = nullptr;
-    const long long v = std::strtoll(arg.getValue().c_str(), &end, 10);
-    if (arg.getValue().empty() || *end != '\0' || v < 0 || v > 0xffffffffLL)
-        throw std::invalid_argument("--seed " + arg.getValue() + ": not a non-negative integer");
-    return static_cast<uint32_t>(v);
+    return static_cast<uint32_t>(
+        parseInteger("--seed", arg.getValue(), 0, 0xffffffffLL, "non-negative integer"));
 }
 
 /** A positive count given as `text` to `option`. */
 size_t parseCount(const std::string& option, const std::string& text)
 {
-    char* end = nullptr;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || v < 1)
-        throw std::invalid_argument(option + " " + text + ": not a positive integer");
-    return static_cast<size_t>(v);
+    return static_cast<size_t>(
+        parseInteger(option, text, 1, std::numeric_limits<long long>::max(), "positive integer"));
 }
 
 /** ACSLAM_LIVE_HOLD_S: how long [s] the live view shows the finished run instead of waiting for

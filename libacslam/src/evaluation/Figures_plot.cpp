@@ -25,6 +25,19 @@ namespace
 {
 /** Draws `pts` (drawing coordinates) as a polyline of width t: solid (dash 0), dashed (1) or
  * dotted (2), the pattern carried along the whole line. */
+/** An axis over the log10 values [lo, hi]: ticks at the decades (and between them) of
+ * logAxisTicks, labelled in the quantity. */
+Axis logAxis(double lo, double hi, int target)
+{
+    const AxisTicks t = logAxisTicks(std::pow(10.0, lo), std::pow(10.0, hi), target);
+    Axis a;
+    a.lo = std::log10(t.lo);
+    a.hi = std::log10(t.hi);
+    for (double v : t.at) a.ticks.push_back(std::log10(v));
+    a.labels = t.labels;
+    return a;
+}
+
 void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c, int t,
                         int dash, double sc)
 {
@@ -213,36 +226,16 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     const int bottom = heightPx - margin - labelH - textH - 2 * tickLen;
     const int plotH = bottom - top;
     if (plotH < 40) throw std::invalid_argument("drawLinePlot: image too short");
-    Axis ya;
     const int yTarget = std::max(2, plotH / int(55 * sc));
-    if (logY)
-    {
-        const AxisTicks t = logAxisTicks(std::pow(10.0, dataY0), std::pow(10.0, dataY1), yTarget);
-        ya.lo = std::log10(t.lo);
-        ya.hi = std::log10(t.hi);
-        for (double v : t.at) ya.ticks.push_back(std::log10(v));
-        ya.labels = t.labels;
-    }
-    else
-        ya = makeAxis(y0, y1, yTarget, true);
+    const Axis ya = logY ? logAxis(dataY0, dataY1, yTarget) : makeAxis(y0, y1, yTarget, true);
     int yTickW = 0;
     for (const auto& l : ya.labels) yTickW = std::max(yTickW, font.size(l).width);
     const int left = margin + (yLabel.empty() ? 0 : labelH) + yTickW + 2 * tickLen;
     const int right = widthPx - margin - (legendW > 0 ? legendW + margin : 0);
     const int plotW = right - left;
     if (plotW < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
-    Axis xa;
     const int xTarget = std::max(2, plotW / int(90 * sc));
-    if (logX)
-    {
-        const AxisTicks t = logAxisTicks(std::pow(10.0, x0), std::pow(10.0, x1), xTarget);
-        xa.lo = std::log10(t.lo);
-        xa.hi = std::log10(t.hi);
-        for (double v : t.at) xa.ticks.push_back(std::log10(v));
-        xa.labels = t.labels;
-    }
-    else
-        xa = makeAxis(x0, x1, xTarget, false);
+    const Axis xa = logX ? logAxis(x0, x1, xTarget) : makeAxis(x0, x1, xTarget, false);
 
     cv::Mat img(heightPx, widthPx, CV_8UC3, kWhite);
     const cv::Rect area(left, top, plotW, plotH);

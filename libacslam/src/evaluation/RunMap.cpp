@@ -183,6 +183,21 @@ CSetOfLines::Ptr pathLines(const std::vector<TPose2D>& path, const Rgb& c, const
     paint(*lines, c, name);
     return lines;
 }
+/** The finite points of `items` as a point cloud; xy(item) gives a point's (x, y). */
+template <class Items, class XY>
+CPointCloud::Ptr pointCloud(const Items& items, XY xy, float size, const Rgb& c, const char* name)
+{
+    auto points = CPointCloud::Create();
+    for (const auto& item : items)
+    {
+        const auto [x, y] = xy(item);
+        if (finite(x, y)) points->insertPoint(x, y, 0);
+    }
+    points->setPointSize(size);
+    paint(*points, c, name);
+    return points;
+}
+
 /** A landmark's 95 % ellipse (ellipse95(), as Fig. 2 draws it), a closed polygon of
  * kEllipseSegments lines. */
 CSetOfLines::Ptr ellipseLines(const Landmark& l)
@@ -238,6 +253,7 @@ COpenGLScene::Ptr mapScene(const MapFigure& f)
     const double layer = 1e-3 * std::max(span, 10.0);
     const double robotScale = std::max(1.0, span / 40);  // the Pioneer: 0.4 m long, 0.3 m tall
     const auto onLayer = [&](CRenderizable& o, int k) { o.setLocation(0, 0, k * layer); };
+    const auto vectorXY = [](const auto& p) { return std::pair(p.x(), p.y()); };
     if (!f.sensorRays.empty())
     {
         auto rays = CSetOfLines::Create();
@@ -249,11 +265,8 @@ COpenGLScene::Ptr mapScene(const MapFigure& f)
     }
     if (!f.trueLandmarks.empty())
     {
-        auto points = CPointCloud::Create();
-        for (const auto& p : f.trueLandmarks)
-            if (finite(p.x(), p.y())) points->insertPoint(p.x(), p.y(), 0);
-        points->setPointSize(6);
-        paint(*points, colours::kTrueLandmark, names::kTrueLandmarks);
+        auto points =
+            pointCloud(f.trueLandmarks, vectorXY, 6, colours::kTrueLandmark, names::kTrueLandmarks);
         onLayer(*points, 2);
         scene->insert(points);
     }
@@ -288,21 +301,16 @@ COpenGLScene::Ptr mapScene(const MapFigure& f)
     }
     if (!f.loopClosures.empty())
     {
-        auto points = CPointCloud::Create();
-        for (const auto& p : f.loopClosures)
-            if (finite(p.x(), p.y())) points->insertPoint(p.x(), p.y(), 0);
-        points->setPointSize(12);
-        paint(*points, colours::kLoopClosure, names::kLoopClosures);
+        auto points =
+            pointCloud(f.loopClosures, vectorXY, 12, colours::kLoopClosure, names::kLoopClosures);
         onLayer(*points, 6);
         scene->insert(points);
     }
     if (!f.particles.empty())
     {
-        auto points = CPointCloud::Create();
-        for (const auto& p : f.particles)
-            if (finite(p.x, p.y)) points->insertPoint(p.x, p.y, 0);
-        points->setPointSize(3);
-        paint(*points, colours::kParticle, names::kParticles);
+        auto points = pointCloud(
+            f.particles, [](const TPose2D& p) { return std::pair(p.x, p.y); }, 3,
+            colours::kParticle, names::kParticles);
         points->setLocation(0, 0, std::max(0.3 * robotScale, 6 * layer));
         scene->insert(points);
     }
