@@ -205,6 +205,7 @@ void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPos
                            updateLandmark(lm, predictMeasurement(x, m.sensor, lm.mean), m.z, m.R);
                            scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
                            lm.seen = static_cast<uint32_t>(m_steps);
+                           lm.observations++;
                        });
     markSeen(p, index, scratch);
 }
@@ -288,6 +289,7 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
                                        updateLandmark(lm, a.pred, m.z, m.R);
                                        scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
                                        lm.seen = static_cast<uint32_t>(m_steps);
+                                       lm.observations++;
                                    });
                 markSeen(p, a.index, scratch);
             }

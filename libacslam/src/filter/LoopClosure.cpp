@@ -526,6 +526,7 @@ void LoopCloser::merge(ClosureOutcome& out, SharedLandmarkMap& map,
                        o.existence = std::max(o.existence, young.existence);
                        o.hits = static_cast<uint16_t>(
                            std::min<unsigned>(0xffff, unsigned(o.hits) + young.hits));
+                       o.observations += young.observations;
                    });
         gone[i] = 1;
         out.merged.push_back(i);

@@ -24,6 +24,8 @@ struct Landmark
     /** Associations since it was created, saturating; counted only with
      * FastSlamPdf::TOptions::tentative_hits > 0. */
     uint16_t hits = 0;
+    /** Measurements that created or updated it (summed when loop closure merges two). */
+    uint32_t observations = 1;
 };
 
 /** A particle's landmark map. */
