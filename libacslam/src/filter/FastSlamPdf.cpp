@@ -250,143 +250,96 @@ TPose2D sampleGaussian(const PoseGaussian& g, mrpt::random::CRandomGenerator& rn
 }
 }  // namespace
 
+PoseGaussian FastSlamPdf::priorPose(const FastSlamParticle& p, const MotionModel& motion,
+                                    const Matrix3& noise, mrpt::random::CRandomGenerator& rng) const
+{
+    const Proposal proposal = proposalOf(options.algorithm);
+    PoseGaussian pose;
+    pose.cov = noise;
+    // FastSLAM 2.0 starts from the odometry's mean; the others draw from it.
+    pose.mean =
+        compose(p.pose, proposal == Proposal::Sequential ? motion.mean() : motion.sample(rng));
+    if (proposal == Proposal::Correction && options.carry_pose_covariance)
+    {  // the last step's eq. 5 covariance, moved by the odometry (x' = x (+) u)
+        const TPose2D u = motion.mean();
+        const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
+        Matrix3 F = Matrix3::Identity();
+        F(0, 2) = -u.x * s - u.y * c;
+        F(1, 2) = u.x * c - u.y * s;
+        pose.cov += F * p.meanCov * F.transpose();
+    }
+    return pose;
+}
+
+void FastSlamPdf::applyToMap(FastSlamParticle& p, int index, const TPose2D& x, const Measurement& m,
+                             Scratch& scratch)
+{
+    if (index < 0)
+        addLandmark(p, x, m, scratch);
+    else
+        updateLandmarkAt(p, static_cast<size_t>(index), x, m, scratch);
+}
+
+/* The one update loop of every algorithm; the proposal (proposalOf()) decides
+ *  - the prior: drawn from the odometry (Odometry, Correction) or its mean (Sequential);
+ *  - whether the association's innovation covariance has the pose term (Sequential; Correction
+ *    with pose_uncertainty_in_association) and checks visibility (Correction);
+ *  - whether each associated landmark corrects the pose Gaussian (Sequential, Correction);
+ *  - when the map is updated: at once from the pose as it stands (Odometry, Correction), or
+ *    after the scan from the pose drawn from the corrected Gaussian (Sequential).
+ * Each measurement weighs the particle in the same way: an associated, confirmed landmark by
+ * its likelihood (at the pose before its correction), a new or tentative one by the new-landmark
+ * factor, an outlier or ambiguous one as notApplied() says. */
 void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                                  const std::vector<Measurement>& measurements,
                                  const std::vector<SensorView>& views,
                                  mrpt::random::CRandomGenerator& rng, Scratch& scratch)
 {
+    const Proposal proposal = proposalOf(options.algorithm);
+    const bool corrects = proposal != Proposal::Odometry;
+    const bool deferMap = proposal == Proposal::Sequential;
+    const bool checkVisibility = proposal == Proposal::Correction;
     scratch.seen.clear();
-    const Matrix3 J = composeJacobianIncrement(p.pose);
-    PoseGaussian pose;
-    pose.cov = J * motion.cov() * J.transpose();  // motion noise in the world frame
-    const Matrix3 noise = pose.cov;
+    scratch.updates.clear();
 
+    const Matrix3 J = composeJacobianIncrement(p.pose);
+    const Matrix3 noise = J * motion.cov() * J.transpose();  // motion noise in the world frame
+    PoseGaussian pose = priorPose(p, motion, noise, rng);
     double stepLogLik = 0;  // the log-likelihood of this step's measurements
-    switch (options.algorithm)
+    stepLogLik += closeLoop(p, pose, scratch);
+    if (!corrects) p.pose = p.mean = pose.mean;  // FastSLAM 1.0: the drawn pose is final
+    const bool poseTerm =
+        proposal == Proposal::Sequential ||
+        (proposal == Proposal::Correction && options.pose_uncertainty_in_association);
+    const Matrix3* poseCov = poseTerm ? &pose.cov : nullptr;
+    planScan(scratch, p, pose.mean, poseCov, measurements, checkVisibility);
+    for (const uint32_t j : scratch.order)
     {
-        case Algorithm::FastSLAM1:
-        {
-            pose.mean = compose(p.pose, motion.sample(rng));
-            stepLogLik += closeLoop(p, pose, scratch);
-            p.pose = p.mean = pose.mean;
-            planScan(scratch, p, p.pose, nullptr, measurements, false);
-            for (const uint32_t j : scratch.order)
-            {
-                const Measurement& m = measurements[j];
-                const Association a = associateInScan(scratch, p, p.pose, nullptr, m, j, false);
-                if (notApplied(a, m, stepLogLik)) continue;
-                if (a.index < 0)
-                {
-                    addLandmark(p, p.pose, m, scratch);
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
-                stepLogLik +=
-                    isTentative(p, a.index) ? newLandmarkLogWeight(m) : weightOf(a, scratch);
-                p.landmarks.modify(a.index,
-                                   [&](Landmark& lm)
-                                   {
-                                       updateLandmark(lm, a.pred, m.z, m.R);
-                                       scratch.oldestSeen = std::min(scratch.oldestSeen, lm.seen);
-                                       lm.seen = static_cast<uint32_t>(m_steps);
-                                       lm.observations++;
-                                   });
-                markSeen(p, a.index, scratch);
-            }
-            break;
-        }
-        case Algorithm::FastSLAM2:
-        {
-            // Proposal: the odometry prediction corrected by every associated measurement in
-            // turn; weight: each measurement's likelihood under the proposal so far.
-            pose.mean = compose(p.pose, motion.mean());
-            stepLogLik += closeLoop(p, pose, scratch);
-            auto& updates = scratch.updates;  // reused: no allocation once grown
-            updates.clear();
-            planScan(scratch, p, pose.mean, &pose.cov, measurements, false);
-            for (const uint32_t j : scratch.order)
-            {
-                const Measurement& m = measurements[j];
-                const Association a =
-                    associateInScan(scratch, p, pose.mean, &pose.cov, m, j, false);
-                if (notApplied(a, m, stepLogLik)) continue;
-                updates.emplace_back(a.index, &m);
-                if (a.index < 0)
-                {
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
-                if (isTentative(p, a.index))
-                {  // updated below, but not yet evidence about the pose
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
-                stepLogLik += weightOf(a, scratch);
-                correctPose(pose, a.pred, a.Q, m.z);
-            }
-            p.pose = sampleGaussian(pose, rng);
-            p.mean = pose.mean;
-            p.meanCov = pose.cov;
-            for (const auto& [index, m] : updates)
-            {
-                if (index < 0)
-                {
-                    addLandmark(p, p.pose, *m, scratch);
-                    continue;
-                }
-                updateLandmarkAt(p, index, p.pose, *m, scratch);
-            }
-            break;
-        }
-        case Algorithm::CESLAM:
-        case Algorithm::ACSLAM:
-        {
-            pose.mean = compose(p.pose, motion.sample(rng));
-            if (options.carry_pose_covariance)
-            {  // the last step's eq. 5 covariance, moved by the odometry (x' = x (+) u)
-                const TPose2D u = motion.mean();
-                const double c = std::cos(p.pose.phi), s = std::sin(p.pose.phi);
-                Matrix3 F = Matrix3::Identity();
-                F(0, 2) = -u.x * s - u.y * c;
-                F(1, 2) = u.x * c - u.y * s;
-                pose.cov += F * p.meanCov * F.transpose();
-            }
-            stepLogLik += closeLoop(p, pose, scratch);
-            const Matrix3* poseCov = options.pose_uncertainty_in_association ? &pose.cov : nullptr;
-            planScan(scratch, p, pose.mean, poseCov, measurements, true);
-            for (const uint32_t j : scratch.order)
-            {
-                const Measurement& m = measurements[j];
-                const Association a = associateInScan(scratch, p, pose.mean, poseCov, m, j, true);
-                if (notApplied(a, m, stepLogLik)) continue;
-                if (a.index < 0)
-                {
-                    addLandmark(p, pose.mean, m, scratch);
-                    stepLogLik += newLandmarkLogWeight(m);
-                    continue;
-                }
-                if (isTentative(p, a.index))
-                    stepLogLik += newLandmarkLogWeight(m);  // not yet evidence about the pose
-                else
-                {
-                    stepLogLik +=
-                        weightOf(a, scratch);  // eq. 3, at the pose before this correction
-                    correctPose(pose, a.pred, a.Q, m.z);
-                }
-                updateLandmarkAt(p, a.index, pose.mean, m, scratch);
-            }
-            p.pose = options.corrected_pose == CorrectedPose::Mean ? pose.mean
-                                                                   : sampleGaussian(pose, rng);
-            p.mean = pose.mean;
-            p.meanCov = pose.cov;
-            break;
-        }
+        const Measurement& m = measurements[j];
+        const Association a =
+            associateInScan(scratch, p, pose.mean, poseCov, m, j, checkVisibility);
+        if (notApplied(a, m, stepLogLik)) continue;
+        // A new or tentative landmark is not yet evidence about the pose.
+        const bool evidence = a.index >= 0 && !isTentative(p, a.index);
+        stepLogLik += evidence ? weightOf(a, scratch) : newLandmarkLogWeight(m);
+        if (evidence && corrects) correctPose(pose, a.pred, a.Q, m.z);
+        if (deferMap)
+            scratch.updates.emplace_back(a.index, &m);
+        else
+            applyToMap(p, a.index, pose.mean, m, scratch);
     }
+    if (corrects)
+    {
+        const bool draw =
+            proposal == Proposal::Sequential || options.corrected_pose == CorrectedPose::Sample;
+        p.pose = draw ? sampleGaussian(pose, rng) : pose.mean;
+        p.mean = pose.mean;
+        p.meanCov = pose.cov;
+    }
+    for (const auto& [index, m] : scratch.updates) applyToMap(p, index, p.pose, *m, scratch);
     // The pose the step mapped from: FastSLAM 1.0 and 2.0 map from the drawn pose, CESLAM and
     // ACSLAM from the corrected mean.
-    const bool fromMean =
-        options.algorithm == Algorithm::CESLAM || options.algorithm == Algorithm::ACSLAM;
-    recordStep(p, fromMean ? p.mean : p.pose, noise, scratch);
+    recordStep(p, proposal == Proposal::Correction ? p.mean : p.pose, noise, scratch);
     logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
     if (options.landmark_existence) scratch.prunedTotal += updateExistence(p, views, scratch);
     if (options.tentative_hits > 0) scratch.prunedTotal += expireTentative(p, scratch);

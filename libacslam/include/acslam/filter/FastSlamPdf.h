@@ -34,6 +34,39 @@ enum class Algorithm
     ACSLAM      //!< CESLAM + ESS-driven particle count + tournament selection
 };
 
+/** Every algorithm, in declaration order: what a list of algorithms iterates (each is
+ * registered under its name with MRPT_ENUM_TYPE below). */
+inline constexpr std::array<Algorithm, 4> kAllAlgorithms{Algorithm::FastSLAM1, Algorithm::FastSLAM2,
+                                                         Algorithm::CESLAM, Algorithm::ACSLAM};
+
+/** How an algorithm moves a particle through a step: the one parameter of the update loop
+ * that all algorithms share (FastSlamPdf::updateParticle()). */
+enum class Proposal
+{
+    /** FastSLAM 1.0: the pose drawn from the odometry; the measurements only weigh it. */
+    Odometry,
+    /** FastSLAM 2.0: the odometry's mean corrected by each associated measurement in turn,
+     * the pose drawn from the result, the map updated from the drawn pose afterwards. */
+    Sequential,
+    /** CESLAM and ACSLAM: the pose drawn from the odometry, then corrected by each associated
+     * landmark in turn (eq. 5), each landmark updated from the pose as corrected so far. */
+    Correction
+};
+
+/** The proposal of algorithm `a`. */
+constexpr Proposal proposalOf(Algorithm a)
+{
+    switch (a)
+    {
+        case Algorithm::FastSLAM1:
+            return Proposal::Odometry;
+        case Algorithm::FastSLAM2:
+            return Proposal::Sequential;
+        default:
+            return Proposal::Correction;
+    }
+}
+
 /** Units of the association threshold. */
 enum class ThresholdType
 {
@@ -488,10 +521,21 @@ private:
     /** Counts an underflow step (see underflowSteps()) given the log weights before it, and
      * makes the weights usable again: NaN ones -inf, all equal if none is finite. */
     void recoverFromUnderflow(const std::vector<double>& logWBefore);
+    /** The step's prior pose Gaussian of p under its algorithm's proposal: mean drawn from the
+     * odometry (or its mean, FastSLAM 2.0), covariance the motion `noise` in the world frame
+     * (plus, carry_pose_covariance, the last step's moved by the odometry). */
+    PoseGaussian priorPose(const FastSlamParticle& p, const MotionModel& motion,
+                           const Matrix3& noise, mrpt::random::CRandomGenerator& rng) const;
+    /** The one update loop of all algorithms (see proposalOf()): p moved, weighed by this
+     * step's measurements (log weight `logW`) and its map updated. */
     void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
                         const std::vector<Measurement>& measurements,
                         const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
                         Scratch& scratch);
+    /** Measurement m applied to p's map from pose x: a new landmark (index < 0), else the EKF
+     * update of landmark `index`. */
+    void applyToMap(FastSlamParticle& p, int index, const TPose2D& x, const Measurement& m,
+                    Scratch& scratch);
     void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m, Scratch& scratch);
     /** Loop closure (options.closure): checks the window's measurements against p's old
      * landmarks from its prior `pose` (this step's prediction) and applies what it finds
