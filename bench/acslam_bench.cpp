@@ -52,20 +52,9 @@ std::vector<size_t> parseList(const std::string& s)
     return out;
 }
 
-const char* name(Algorithm a)
+std::string name(Algorithm a)
 {
-    switch (a)
-    {
-        case Algorithm::FastSLAM1:
-            return "FastSLAM1";
-        case Algorithm::FastSLAM2:
-            return "FastSLAM2";
-        case Algorithm::CESLAM:
-            return "CESLAM";
-        case Algorithm::ACSLAM:
-            return "ACSLAM";
-    }
-    return "?";
+    return mrpt::typemeta::TEnumType<Algorithm>::value2name(a);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -277,8 +266,7 @@ void partDatasets(size_t repeat)
         const RunInputs in = loadRunInputs(cfg);
         std::cout << "| " << e.name << " | " << in.rawlog.steps.size() << " |" << std::flush;
         char buf[96];
-        for (Algorithm a :
-             {Algorithm::FastSLAM1, Algorithm::FastSLAM2, Algorithm::CESLAM, Algorithm::ACSLAM})
+        for (const Algorithm a : kAllAlgorithms)
         {
             SlamConfig c = cfg;
             c.slam.algorithm = a;

@@ -14,6 +14,7 @@ add_executable(acslam_tests
   test_compare.cpp
   test_equivalence.cpp
   test_slam.cpp
+  test_fastslam_pdf.cpp
   test_importers.cpp
   test_calibration.cpp
   test_cli.cpp

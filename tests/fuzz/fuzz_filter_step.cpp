@@ -102,13 +102,13 @@ std::string number(double v)
 /** The [FastSLAM] section a user could have written. */
 std::string fastSlamIni(FuzzedDataProvider& in, unsigned& minParticles, unsigned& maxParticles)
 {
-    static constexpr const char* kAlgorithms[] = {"FastSLAM1", "FastSLAM2", "CESLAM", "ACSLAM"};
     static constexpr const char* kMotion[] = {"FromRawlog", "Gaussian", "Thrun"};
     minParticles = in.ConsumeIntegralInRange<unsigned>(1, 6);
     maxParticles = in.ConsumeIntegralInRange<unsigned>(minParticles, 8);
     std::string s = "[FastSLAM]\n";
     const auto key = [&](const char* k, const std::string& v) { s += k + (" = " + v) + "\n"; };
-    key("algorithm", in.PickValueInArray(kAlgorithms));
+    key("algorithm",
+        mrpt::typemeta::TEnumType<Algorithm>::value2name(in.PickValueInArray(kAllAlgorithms)));
     key("use_landmark_ids", in.ConsumeBool() ? "true" : "false");
     const bool mahalanobis = in.ConsumeBool();
     key("association_threshold_type", mahalanobis ? "Mahalanobis" : "LogLikelihood");

@@ -130,13 +130,15 @@ inline void writeDegrees(mrpt::config::CConfigFileBase& c, const std::string& s,
 }
 
 /** One INI key of an options struct O, declared once: how it is read (and checked right
- * after reading) and how it is written with its comment. Build it with option() or
- * degreesOption(); keep the declarations of a struct in one table. */
+ * after reading), how its value is checked (also for a struct filled in code: checkAll()) and
+ * how it is written with its comment. Build it with option() or degreesOption(); keep the
+ * declarations of a struct in one table. */
 template <typename O>
 struct Option
 {
     std::function<void(O&, const mrpt::config::CConfigFileBase&, const std::string&)> read;
     std::function<void(const O&, mrpt::config::CConfigFileBase&, const std::string&)> write;
+    std::function<void(const O&, const std::string&)> check = [](const O&, const std::string&) {};
 };
 
 /** No check on a value. */
@@ -176,6 +178,11 @@ Option<O> option(const char* key, Get get, const char* doc, Check ok = {}, const
 {
     const auto ref = accessor(get);
     Option<O> out;
+    out.check = [=](const O& o, const std::string& s)
+    {
+        const auto& v = ref(o);
+        requireKey(ok(v), s, key, v, why);
+    };
     out.read = [=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
     {
         auto& v = ref(o);
@@ -211,6 +218,11 @@ Option<O> degreesOption(const char* key, Get get, const char* doc, Check ok = {}
 {
     const auto ref = accessor(get);
     Option<O> out;
+    out.check = [=](const O& o, const std::string& s)
+    {
+        const double deg = mrpt::RAD2DEG(ref(o));
+        requireKey(ok(deg), s, key, deg, why);
+    };
     out.read = [=](O& o, const mrpt::config::CConfigFileBase& c, const std::string& s)
     {
         double& v = ref(o);
@@ -228,6 +240,13 @@ void readAll(const std::vector<detail::Option<O>>& all, O& o,
              const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
     for (const auto& d : all) d.read(o, c, s);
+}
+/** Checks the value of every key `all` declares, of `o` (filled in code or read), as reading
+ * it from section `s` would. */
+template <typename O>
+void checkAll(const std::vector<detail::Option<O>>& all, const O& o, const std::string& s)
+{
+    for (const auto& d : all) d.check(o, s);
 }
 template <typename O>
 void writeAll(const std::vector<detail::Option<O>>& all, const O& o,

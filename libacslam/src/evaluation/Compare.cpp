@@ -53,7 +53,17 @@ std::vector<std::string> splitList(const std::string& v)
 
 bool isAlgorithm(const std::string& n)
 {
-    return n == "FastSLAM1" || n == "FastSLAM2" || n == "CESLAM" || n == "ACSLAM";
+    Algorithm a{};
+    return mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(n, a);
+}
+
+/** "FastSLAM1 | ... | ACSLAM | MRPT_EKF | MRPT_RBPF": every method a comparison can name. */
+std::string methodNames()
+{
+    std::string out;
+    for (const Algorithm a : kAllAlgorithms)
+        out += mrpt::typemeta::TEnumType<Algorithm>::value2name(a) + " | ";
+    return out + "MRPT_EKF | MRPT_RBPF";
 }
 
 MethodSpec parseMethod(const std::string& token)
@@ -67,7 +77,7 @@ MethodSpec parseMethod(const std::string& token)
     const auto bad = [&](const std::string& why)
     { throw std::invalid_argument("INI [Compare] methods: '" + token + "': " + why); };
     if (!isAlgorithm(m.name) && m.name != "MRPT_EKF" && m.name != "MRPT_RBPF")
-        bad("unknown method (FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM | MRPT_EKF | MRPT_RBPF)");
+        bad("unknown method (" + methodNames() + ")");
     if (colon != std::string::npos)
     {
         Preset preset = Preset::None;

@@ -374,6 +374,7 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
 SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObserver& onStep,
                    const StepViewer& onView)
 {
+    config.validate();
     SlamResult r = runFilter(config, in.rawlog, onStep, onView);
     r.invalid_measurements += in.rawlog.invalid_measurements;
     // An incomplete run is evaluated over the steps it did, if the truth covers any of them.
@@ -431,6 +432,7 @@ SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObse
 
 SlamResult runSlam(const SlamConfig& config)
 {
+    config.validate();  // before reading the inputs
     return runSlam(config, loadRunInputs(config));
 }
 

@@ -151,6 +151,12 @@ void SlamRunOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
                                         const std::string& s)
 {
     detail::readAll(runDeclarations(), *this, c, s);
+    validate(s);
+}
+
+void SlamRunOptions::validate(const std::string& s) const
+{
+    detail::checkAll(runDeclarations(), *this, s);
     detail::requireKey(reference_landmarks.empty() || ground_truth_landmarks.empty(), s,
                        "reference_landmarks", reference_landmarks,
                        "give either ground_truth_landmarks or reference_landmarks, not both");
@@ -190,13 +196,23 @@ SlamConfig SlamConfig::fromIni(const mrpt::config::CConfigFileBase& ini, const s
     cfg.slam.loadFromConfigFile(ini, kSlamSection);
     detail::readAll(ekfDeclarations(), cfg.ekf, ini, kEkfSection);
     detail::readAll(rbpfDeclarations(), cfg.rbpf, ini, kRbpfSection);
-    if (cfg.slam.effectiveCountRule() != CountRule::Fixed)
-        detail::requireKey(cfg.pf.sampleSize >= cfg.slam.min_particles &&
-                               cfg.pf.sampleSize <= cfg.slam.max_particles,
-                           kPfSection, "sampleSize", cfg.pf.sampleSize,
-                           "the count rule starts with sampleSize particles: must be within "
-                           "[FastSLAM] min_particles..max_particles");
+    cfg.validate();
     return cfg;
+}
+
+void SlamConfig::validate() const
+{
+    run.validate(kRunSection);
+    detail::checkAll(pfDeclarations(), pf, kPfSection);
+    slam.validate(kSlamSection);
+    detail::checkAll(ekfDeclarations(), ekf, kEkfSection);
+    detail::checkAll(rbpfDeclarations(), rbpf, kRbpfSection);
+    if (slam.effectiveCountRule() != CountRule::Fixed)
+        detail::requireKey(
+            pf.sampleSize >= slam.min_particles && pf.sampleSize <= slam.max_particles, kPfSection,
+            "sampleSize", pf.sampleSize,
+            "the count rule starts with sampleSize particles: must be within "
+            "[FastSLAM] min_particles..max_particles");
 }
 
 void SlamConfig::saveToIni(mrpt::config::CConfigFileBase& ini) const

@@ -37,7 +37,7 @@ void FastSlamPdf::reset(size_t numParticles)
 {
     m_particles.assign(numParticles, CParticleData{});
     m_slotRng.clear();
-    m_idToIndex.clear();
+    m_knownIds.clear();
     m_cellSize = 0;
     m_steps = 0;
     m_invalidMeasurements = 0;
@@ -54,7 +54,7 @@ void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
 {
     if (!(cellSize > 0)) throw std::invalid_argument("setMap: cellSize must be > 0");
     m_cellSize = cellSize;
-    m_idToIndex.clear();
+    m_knownIds.clear();
     SharedLandmarkMap shared;
     shared.setCellSize(cellSize);
     for (size_t i = 0; i < map.size(); i++)
@@ -62,7 +62,7 @@ void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
         Landmark lm = map[i];
         lm.hits = std::numeric_limits<uint16_t>::max();  // known: never tentative
         shared.push_back(lm);
-        if (map[i].id >= 0) m_idToIndex[map[i].id] = i;
+        if (map[i].id >= 0) m_knownIds.set(map[i].id, i);
     }
     for (auto& p : m_particles)
     {
@@ -210,22 +210,36 @@ void FastSlamPdf::updateLandmarkAt(FastSlamParticle& p, size_t index, const TPos
     markSeen(p, index, scratch);
 }
 
+int FastSlamPdf::KnownIds::find(int32_t id) const
+{
+    const std::shared_lock lock(m_mutex.m);
+    const auto it = m_index.find(id);
+    return it == m_index.end() ? -1 : static_cast<int>(it->second);
+}
+
+size_t FastSlamPdf::KnownIds::claim(int32_t id, size_t size)
+{
+    const std::unique_lock lock(m_mutex.m);
+    const size_t index = m_index.emplace(id, size).first->second;
+    if (index > size)
+        throw std::logic_error(
+            "known landmark IDs: the shared ID table and a particle's map "
+            "diverged (a landmark was removed)");
+    return index;
+}
+
 void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m,
                               Scratch& scratch)
 {
     p.landmarks.setCellSize(m_cellSize);
     if (options.use_landmark_ids)
     {
-        std::unique_lock lock(m_idMutex.m);
-        const auto [it, inserted] = m_idToIndex.emplace(m.id, p.landmarks.size());
-        if (it->second < p.landmarks.size())
+        const size_t index = m_knownIds.claim(m.id, p.landmarks.size());
+        if (index < p.landmarks.size())
         {  // seen twice before the map caught up (FastSLAM 2.0 defers): update instead
-            updateLandmarkAt(p, it->second, x, m, scratch);
+            updateLandmarkAt(p, index, x, m, scratch);
             return;
         }
-        if (it->second != p.landmarks.size())
-            throw std::logic_error("known-association landmark tables diverged");
-        (void)inserted;
     }
     Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
     if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
@@ -421,6 +435,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             "[PF_options] adaptiveSampleSize must be true: acslam's PDF resamples itself "
             "(MRPT 2.5.8's resampling leaves stale weights)");
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
+    if (m_steps == 0) options.validate();  // options set in code: the INI's errors, up front
     if (m_steps > 0) resample(pfOpts);
     m_powFactor = pfOpts.powFactor;
 
@@ -432,8 +447,6 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     const MotionModel motion = odometry ? MotionModel(*odometry, options.motion) : MotionModel();
     const std::vector<Measurement> measurements =
         sf ? measurementsOf(*sf, &m_invalidMeasurements) : std::vector<Measurement>{};
-    if (options.landmark_existence && options.use_landmark_ids)
-        throw std::invalid_argument("landmark_existence needs use_landmark_ids = false");
     const std::vector<SensorView> views =
         sf && options.landmark_existence ? sensorViewsOf(*sf) : std::vector<SensorView>{};
     std::vector<double> logWBefore = logWeights();

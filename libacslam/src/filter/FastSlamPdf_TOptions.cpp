@@ -242,6 +242,14 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     applyPreset(readEnum(c, s, "preset", preset));  // first: the other keys override it
     readAll(declarations(), *this, c, s);
     motion.loadFromConfigFile(c, s);
+    validate(s);
+}
+
+void FastSlamPdf::TOptions::validate(const std::string& s) const
+{
+    using namespace detail;
+    checkAll(declarations(), *this, s);
+    motion.validate(s);
     // What one key's own range cannot say:
     if (association_threshold_type == ThresholdType::Mahalanobis)
         requireKey(association_threshold > 0, s, "association_threshold", association_threshold,

@@ -11,9 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numeric>
-#include <shared_mutex>
 
 #include <Eigen/LU>
 
@@ -150,15 +148,10 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     };
     if (options.use_landmark_ids)
     {
-        size_t index = SIZE_MAX;
+        const int index = m_knownIds.find(m.id);
+        if (index >= 0 && static_cast<size_t>(index) < p.landmarks.size())
         {
-            const std::shared_lock lock(m_idMutex.m);
-            const auto it = m_idToIndex.find(m.id);
-            if (it != m_idToIndex.end()) index = it->second;
-        }
-        if (index < p.landmarks.size())
-        {
-            evaluateLandmark(p, x, poseCov, m, index, false, best);
+            evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(index), false, best);
             const double g = options.known_id_gate;
             best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
             scratch.outliers += best.outlier;

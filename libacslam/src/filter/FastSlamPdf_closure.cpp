@@ -8,7 +8,6 @@
 #include <mrpt/math/distributions.h>
 
 #include <algorithm>
-#include <mutex>
 #include <utility>
 
 namespace acslam
@@ -45,12 +44,7 @@ ClosureOutcome FastSlamPdf::detectClosure(const FastSlamParticle& p, const PoseG
         (!options.use_landmark_ids && !(p.newLandmarkStep != UINT32_MAX &&
                                         m_steps - p.newLandmarkStep <= std::max(1u, o.window))))
         return {};
-    const std::function<int(int32_t)> indexOfId = [&](int32_t id)
-    {
-        const std::shared_lock lock(m_idMutex.m);
-        const auto it = m_idToIndex.find(id);
-        return it == m_idToIndex.end() ? -1 : static_cast<int>(it->second);
-    };
+    const std::function<int(int32_t)> indexOfId = [&](int32_t id) { return m_knownIds.find(id); };
     return loopCloser().detect(p.landmarks, p.path, m_steps, pose, m_closureWindow, p.sync,
                                options.use_landmark_ids ? &indexOfId : nullptr);
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace acslam
 {
@@ -106,8 +107,12 @@ size_t FastSlamPdf::expireTentative(FastSlamParticle& p, Scratch& scratch) const
     return scratch.pruned.size();
 }
 
-void FastSlamPdf::eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices)
+void FastSlamPdf::eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices) const
 {
+    if (options.use_landmark_ids && !indices.empty())  // the one guard of m_knownIds
+        throw std::logic_error(
+            "known landmark IDs: no landmark may be removed (one ID table "
+            "serves every particle)");
     for (const uint32_t i : indices)
     {
         const auto last = static_cast<uint32_t>(p.landmarks.size() - 1);

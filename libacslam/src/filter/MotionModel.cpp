@@ -67,6 +67,11 @@ void MotionModelOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase&
     detail::readAll(declarations(), *this, c, s);
 }
 
+void MotionModelOptions::validate(const std::string& s) const
+{
+    detail::checkAll(declarations(), *this, s);
+}
+
 void MotionModelOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
                                           const std::string& s) const
 {

@@ -40,6 +40,8 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
 {
     void loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s) override;
     void saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const override;
+    /** Every key's range and the rules between keys, as loading checks them (section `s`). */
+    void validate(const std::string& s = "SLAM_App") const;
 
     std::string rawlog;        //!< input rawlog
     std::string ground_truth;  //!< robot path, per step or timestamped (optional)
@@ -82,6 +84,10 @@ struct SlamConfig
      */
     static SlamConfig fromIni(const mrpt::config::CConfigFileBase& ini,
                               const std::string& baseDir = ".");
+    /** Checks every section's keys and the rules between them (std::invalid_argument with the
+     * message the INI would get); fromIni() and runSlam() call it, so a config built in code
+     * fails before the run starts. */
+    void validate() const;
     /** Writes all four sections, every key commented with its meaning and units. */
     void saveToIni(mrpt::config::CConfigFileBase& ini) const;
 };

@@ -195,6 +195,11 @@ public:
                                 const std::string& s) override;
         void saveToConfigFile(mrpt::config::CConfigFileBase& c,
                               const std::string& s) const override;
+        /** Checks every key's own range and every rule between keys (the ones the INI path
+         * checks), throwing std::invalid_argument with the one-line message an INI gets, naming
+         * `section`. loadFromConfigFile() calls it, and so does the PDF before its first step,
+         * so options set in code fail before anything runs. */
+        void validate(const std::string& section = "FastSLAM") const;
         /** Sets `preset` and the defaults it names (loadFromConfigFile() applies the INI's
          * preset first, then the other keys). */
         void applyPreset(Preset p);
@@ -482,7 +487,7 @@ private:
     size_t expireTentative(FastSlamParticle& p, Scratch& scratch) const;
     /** Removes the landmarks `indices` (sorted descending, unique) from p's map, keeping
      * p.tentative's indices valid. */
-    static void eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices);
+    void eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices) const;
     /** m against landmark i seen from x (prediction, Q, likelihood with S including H_x
      * poseCov H_x^T when poseCov is given); false: CESLAM's visibility check skips it. */
     bool evaluateLandmark(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
@@ -570,9 +575,6 @@ private:
     std::vector<ClosureObservation> m_closureWindow;
     ClosureStats m_closuresLastStep, m_closures;
     bool m_closureScreen = false;  //!< screenClosures(): this step's particles look for closures
-    /** With known associations every particle creates landmarks in the same order, so one
-     * ID -> index table serves them all. */
-    std::unordered_map<int32_t, size_t> m_idToIndex;
     /** Side of every particle's grid cells [m], fixed by the first landmark; 0: not yet. */
     double m_cellSize = 0;
     /** A mutex that copies as a fresh one, so that the PDF stays copyable. */
@@ -583,7 +585,28 @@ private:
         Mutex& operator=(const Mutex&) { return *this; }
         std::shared_mutex m;
     };
-    mutable Mutex m_idMutex;         //!< guards m_idToIndex, shared by the worker threads
+    /** Known associations (use_landmark_ids): the landmark index of each ID, one table for all
+     * particles. It holds only while every particle creates its landmarks in the same order and
+     * none erases one: validate() rejects the options that erase (landmark_existence,
+     * tentative_hits), loop closure merges none with known IDs, and eraseLandmarks() is the one
+     * guard. Shared by the worker threads. */
+    class KnownIds
+    {
+    public:
+        void clear() { m_index.clear(); }
+        void set(int32_t id, size_t index) { m_index[id] = index; }
+        /** The index of landmark `id`; -1: none yet. */
+        int find(int32_t id) const;
+        /** The index of landmark `id` in a particle's map of `size` landmarks: the one the table
+         * holds, or `size` (the particle's next landmark), now recorded, for an ID not seen
+         * before. Throws std::logic_error if the table holds an index beyond `size`. */
+        size_t claim(int32_t id, size_t size);
+
+    private:
+        std::unordered_map<int32_t, size_t> m_index;
+        mutable Mutex m_mutex;
+    };
+    KnownIds m_knownIds;
     std::vector<Scratch> m_scratch;  //!< one per worker
     uint32_t m_seed = 1;
     /** num_threads >= 1: one stream per particle slot (seeded from m_seed and the slot). */

@@ -25,6 +25,8 @@ enum class MotionModelType
 struct MotionModelOptions : public mrpt::config::CLoadableOptions
 {
     void loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s) override;
+    /** Checks every key's range as loading would (std::invalid_argument naming section `s`). */
+    void validate(const std::string& s) const;
     void saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const override;
 
     MotionModelType motion_model = MotionModelType::FromRawlog;
