@@ -36,7 +36,10 @@ target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets"
   ACSLAM_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
-catch_discover_tests(acslam_tests EXTRA_ARGS --warn NoTests)
+# A test whose data is absent ends its process with ACSLAM_SKIP_CODE (test_common.h,
+# dataPresent()), which CTest reports as skipped, not passed.
+catch_discover_tests(acslam_tests EXTRA_ARGS --warn NoTests
+                     PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT ACSLAM_SKIP_CODE=77)
 # MRPT's own apps (package mrpt-apps) read what acslam-cli simulate writes.
 if(TARGET acslam-cli)
   add_test(NAME mrpt_apps_accept_simulated_rawlog

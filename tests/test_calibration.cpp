@@ -25,8 +25,8 @@ using acslam::test::contains;
 
 namespace
 {
-const std::string kVictoriaPark = std::string(ACSLAM_SHARED_DATASETS) + "/victoria-park";
-const std::string kMrclam6 = std::string(ACSLAM_SHARED_DATASETS) + "/utias-mrclam/dataset6";
+const std::string kVictoriaPark = acslam::test::sharedDatasets() + "/victoria-park";
+const std::string kMrclam6 = acslam::test::sharedDatasets() + "/utias-mrclam/dataset6";
 
 /** Robust sigma estimated from n Gaussian draws: its standard error [sigma units]. */
 double madStandardError(size_t n)
@@ -526,12 +526,11 @@ TEST_CASE("Calibration: bad kinds or options or folders or files are one-line er
 
 TEST_CASE("Calibration real data: the prototype's figures", "[calibration][real-data]")
 {
-    if (!std::filesystem::exists(kVictoriaPark + "/odometry.csv") ||
-        !std::filesystem::exists(kMrclam6 + "/Robot1_Measurement.dat"))
-    {
-        WARN(ACSLAM_SHARED_DATASETS << " absent, skipped");
+    if (!acslam::test::dataPresent(
+            std::filesystem::exists(kVictoriaPark + "/odometry.csv") &&
+                std::filesystem::exists(kMrclam6 + "/Robot1_Measurement.dat"),
+            kVictoriaPark + " and " + kMrclam6))
         return;
-    }
     // Victoria Park: a few geometries only (the whole grid is the CLI's).
     VictoriaParkCalibrationOptions v;
     v.dir = kVictoriaPark;

@@ -14,8 +14,10 @@
 #include <acslam/app/SlamApp.h>
 #include <mrpt/system/filesystem.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -47,6 +49,32 @@ inline int cli(const std::vector<std::string>& args, std::string& err)
 }
 
 /** Fails loudly (Catch2 v2 has no SKIP) when the demo dataset is not installed. */
+/** ../shared/datasets (the real data): ACSLAM_SHARED_DATASETS from the environment if set (so
+ * its absence can be tried: ACSLAM_SHARED_DATASETS=/nowhere ctest -R real-data), else the
+ * build's. */
+inline std::string sharedDatasets()
+{
+    const char* env = std::getenv("ACSLAM_SHARED_DATASETS");
+    return env && *env ? env : ACSLAM_SHARED_DATASETS;
+}
+
+/** Whether a test's data is present; when it is not, the test is skipped, never passed: under
+ * CTest (tests/CMakeLists.txt sets ACSLAM_SKIP_CODE and the same SKIP_RETURN_CODE) the test
+ * process ends with that code, which CTest counts as skipped; run by hand, it warns and the
+ * caller returns. Use: if (!dataPresent(exists(f), f)) return; */
+inline bool dataPresent(bool present, const std::string& what)
+{
+    if (present) return true;
+    std::cout << "SKIPPED: " << what << " absent" << std::endl;
+    if (const char* code = std::getenv("ACSLAM_SKIP_CODE"))
+    {
+        std::fflush(nullptr);
+        std::_Exit(std::atoi(code));  // Catch2 2.x has no skip: the code CTest reads as one
+    }
+    WARN(what << " absent, skipped");
+    return false;
+}
+
 inline void requireDemoDataset()
 {
     INFO("needs " << kDemoRawlog << " (apt-get install mrpt-common)");

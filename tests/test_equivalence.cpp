@@ -2,14 +2,20 @@
 /** @file test_equivalence.cpp
  * @brief Golden records, and SharedLandmarkMap against brute force. Golden records: each algorithm
  * on a fixed seed reproduces, bit for bit, the trajectory and final landmark count recorded in
- * tests/data/golden_<dataset>_<algorithm>.txt before the filter was made to scale (spatial gating,
- * copy-on-write maps).
+ * tests/data/golden_<dataset>_<algorithm>.txt. They guard every change that must not change
+ * what the filter computes: speed-ups (spatial gating, copy-on-write maps, 3c728ed), refactors
+ * (the one update loop of 2fc5bd8), new options that are off by default.
  *
  * Equality criterion: bit equality of every x, y, phi (written with %.17g, which round-trips a
- * double exactly) and equality of the landmark count. The speed-ups change which landmarks are
- * evaluated and how maps are stored, never the arithmetic on the evaluated ones nor its order,
- * so any difference is a bug, not rounding. Regenerate only on purpose:
- * ACSLAM_UPDATE_GOLDEN=1 acslam_tests "golden*", then review the diff.
+ * double exactly) and equality of the landmark count. Such changes alter which landmarks are
+ * evaluated and how state is stored, never the arithmetic on the evaluated ones nor its order,
+ * so any difference is a bug, not rounding.
+ *
+ * When the records may be re-recorded: only in a commit whose purpose is to change the filter's
+ * output under the options these tests use (the defaults or preset Paper), which says so in its
+ * message with the figures that moved (as d4b25dc, the pose estimate, and 332d0f2, the resampling
+ * defaults, did), never to make a refactor or a speed-up pass. Then:
+ * ACSLAM_UPDATE_GOLDEN=1 acslam_tests "golden*", and review the diff of tests/data/.
  */
 #include <acslam/data/RawlogReader.h>
 #include <acslam/evaluation/SlamRun.h>

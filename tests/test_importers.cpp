@@ -30,8 +30,8 @@ using mrpt::obs::CObservationBearingRange;
 
 namespace
 {
-const std::string kVictoriaPark = std::string(ACSLAM_SHARED_DATASETS) + "/victoria-park";
-const std::string kMrclam6 = std::string(ACSLAM_SHARED_DATASETS) + "/utias-mrclam/dataset6";
+const std::string kVictoriaPark = acslam::test::sharedDatasets() + "/victoria-park";
+const std::string kMrclam6 = acslam::test::sharedDatasets() + "/utias-mrclam/dataset6";
 
 /** A fresh, empty folder under the system's temporary directory. */
 std::string freshDir(const std::string& name)
@@ -584,11 +584,9 @@ TEST_CASE("Importers: bad input gives errors naming the file and the line",
 TEST_CASE("Victoria Park real data: one step per scan index, rawlog round trip",
           "[importers][victoria-park][real-data]")
 {
-    if (!std::filesystem::exists(kVictoriaPark + "/odometry.csv"))
-    {
-        WARN(kVictoriaPark << " absent, skipped");
+    if (!acslam::test::dataPresent(std::filesystem::exists(kVictoriaPark + "/odometry.csv"),
+                                   kVictoriaPark))
         return;
-    }
     // Independent counts from the detections file.
     const auto rows = loadCsv(kVictoriaPark + "/tree_detections.csv", 5);
     std::set<long> indices;
@@ -630,11 +628,9 @@ TEST_CASE("Victoria Park real data: one step per scan index, rawlog round trip",
 
 TEST_CASE("MRCLAM real data: robot 1 of dataset 6", "[importers][mrclam][real-data]")
 {
-    if (!std::filesystem::exists(kMrclam6 + "/Robot1_Measurement.dat"))
-    {
-        WARN(kMrclam6 << " absent, skipped");
+    if (!acslam::test::dataPresent(std::filesystem::exists(kMrclam6 + "/Robot1_Measurement.dat"),
+                                   kMrclam6))
         return;
-    }
     MrclamImportOptions opts;
     opts.dir = kMrclam6;
     const MrclamImport mr = importMrclam(opts);
