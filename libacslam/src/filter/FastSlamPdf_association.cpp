@@ -83,10 +83,12 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
         const Matrix3& P = *poseCov;
         Lxy = std::max(std::abs(P(0, 0)), std::abs(P(1, 1))) +
               std::max(std::abs(P(0, 1)), std::abs(P(1, 0)));
-        C = std::max(std::hypot(P(0, 2), P(1, 2)), std::hypot(P(2, 0), P(2, 1)));
+        // sqrt of squares, not std::hypot (slow): an overflow to inf only widens the search
+        C = std::sqrt(
+            std::max(P(0, 2) * P(0, 2) + P(1, 2) * P(1, 2), P(2, 0) * P(2, 0) + P(2, 1) * P(2, 1)));
         Spp = std::abs(P(2, 2));
     }
-    const double s = std::hypot(m.sensor.x, m.sensor.y), zr = m.z[0];
+    const double s = std::sqrt(m.sensor.x * m.sensor.x + m.sensor.y * m.sensor.y), zr = m.z[0];
     if (!(zr >= 0)) return false;
     for (int t = 0; t < SharedLandmarkMap::kTiers; t++)
     {
@@ -102,12 +104,12 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
     return true;
 }
 
-bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const TPose2D& x,
+bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const SensorInWorld& sw,
                                    const Matrix3* poseCov, const Measurement& m, size_t i,
                                    bool checkVisibility, Association& out) const
 {
     const Landmark& lm = p.landmarks[i];
-    const RangeBearingPrediction pred = predictMeasurement(x, m.sensor, lm.mean);
+    const RangeBearingPrediction pred = predictMeasurement(sw, lm.mean);
     const Matrix2 Q = innovationCovariance(lm, pred, m.R);
     Matrix2 S = Q;
     if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
@@ -136,10 +138,11 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
         return best;
     };
+    const SensorInWorld sw = sensorInWorld(x, m.sensor);  // once for every landmark
     const auto evaluate = [&](size_t i)
     {
         Association a;
-        if (!evaluateLandmark(p, x, poseCov, m, i, checkVisibility, a)) return;
+        if (!evaluateLandmark(p, sw, poseCov, m, i, checkVisibility, a)) return;
         nearest2 = std::min(nearest2, a.ll.mahalanobis2);
         if (!accepted(a.ll.logLik, a.ll.mahalanobis2)) return;
         if (measurement != kNoPairs)
@@ -151,7 +154,7 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         const int index = m_knownIds.find(m.id);
         if (index >= 0 && static_cast<size_t>(index) < p.landmarks.size())
         {
-            evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(index), false, best);
+            evaluateLandmark(p, sw, poseCov, m, static_cast<size_t>(index), false, best);
             const double g = options.known_id_gate;
             best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
             scratch.outliers += best.outlier;
@@ -164,9 +167,8 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
         for (size_t i = 0; i < p.landmarks.size(); i++) evaluate(i);
         return finish();
     }
-    const TPose2D sw = compose(x, m.sensor);
-    const double a = sw.phi + m.z[1];
-    const double cx = sw.x + m.z[0] * std::cos(a), cy = sw.y + m.z[0] * std::sin(a);
+    const double a = sw.theta + m.z[1];  // the measured point
+    const double cx = sw.px + m.z[0] * std::cos(a), cy = sw.py + m.z[0] * std::sin(a);
     const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
     for (double& r : radius) r += pad;
     p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
@@ -222,7 +224,8 @@ FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const Fa
     const Association& planned = scratch.plan[j];
     if (planned.index < 0) return planned;
     Association a;  // the planned landmark, predicted from the pose as corrected so far
-    evaluateLandmark(p, x, poseCov, m, static_cast<size_t>(planned.index), false, a);
+    evaluateLandmark(p, sensorInWorld(x, m.sensor), poseCov, m, static_cast<size_t>(planned.index),
+                     false, a);
     return a;
 }
 

@@ -83,6 +83,17 @@ void SharedLandmarkMap::insert(Grid& g, const Entry& e)
     m_tierCount[e.tier]++;
 }
 
+const SharedLandmarkMap::Entry& SharedLandmarkMap::entryOf(const Grid& g, uint32_t index,
+                                                           int32_t cx, int32_t cy) const
+{
+    const size_t b = bucketOf(g, cx, cy);
+    const BucketChunk& c = *g.chunks[b / kBucketsPerChunk];
+    const size_t local = b % kBucketsPerChunk;
+    for (uint32_t k = c.start[local]; k < c.start[local + 1]; k++)
+        if (c.entries[k].index == index) return c.entries[k];
+    throw std::logic_error("SharedLandmarkMap: landmark missing from its grid cell");
+}
+
 void SharedLandmarkMap::remove(Grid& g, uint32_t index, int32_t cx, int32_t cy)
 {
     const size_t b = bucketOf(g, cx, cy);
@@ -127,7 +138,8 @@ void SharedLandmarkMap::file(uint32_t index, const Landmark& lm)
 {
     const int t = tierOf(lm.cov);
     if (t == kTiers - 1) m_topBound = std::max(m_topBound, eigenvalueBound(lm.cov));
-    insert(m_grid, {cellCoordinate(lm.mean[0]), cellCoordinate(lm.mean[1]), index, t});
+    insert(m_grid, {cellCoordinate(lm.mean[0]), cellCoordinate(lm.mean[1]), index, t, lm.mean[0],
+                    lm.mean[1]});
 }
 
 void SharedLandmarkMap::fileAll()
@@ -192,10 +204,15 @@ void SharedLandmarkMap::afterWrite(size_t i, const Vector2& mean, int tier, cons
     if (t == kTiers - 1) m_topBound = std::max(m_topBound, eigenvalueBound(lm.cov));
     const int32_t ox = cellCoordinate(mean[0]), oy = cellCoordinate(mean[1]);
     const int32_t nx = cellCoordinate(lm.mean[0]), ny = cellCoordinate(lm.mean[1]);
-    if (t == tier && ox == nx && oy == ny) return;
     const auto index = static_cast<uint32_t>(i);
+    if (t == tier && ox == nx && oy == ny)
+    {  // same cell and tier: re-filed only once the mean has left its entry's slack
+        const Entry& e = entryOf(m_grid, index, ox, oy);
+        const double dx = lm.mean[0] - e.x, dy = lm.mean[1] - e.y;
+        if (dx * dx + dy * dy <= slack() * slack()) return;
+    }
     remove(m_grid, index, ox, oy);
-    insert(m_grid, {nx, ny, index, t});
+    insert(m_grid, {nx, ny, index, t, lm.mean[0], lm.mean[1]});
 }
 
 void SharedLandmarkMap::candidatesNear(double cx, double cy,
@@ -209,12 +226,15 @@ void SharedLandmarkMap::candidatesNear(double cx, double cy,
         return;
     }
     const double inf = std::numeric_limits<double>::infinity();
-    struct Box
+    // Per tier: an entry whose filed position lies within `in` of (cx, cy) is within the
+    // radius (its mean is at most slack() from that position), one beyond `out` is not, and
+    // only those in between are decided on the landmark's mean. The margin covers rounding.
+    struct Ring
     {
-        int32_t x0 = 1, x1 = 0, y0 = 1, y1 = 0;  // empty
-        double r2 = -1;
+        double in2 = -1, out2 = -1, r2 = -1;
     };
-    std::array<Box, kTiers> boxes;
+    std::array<Ring, kTiers> rings;
+    const double s = slack() * (1 + 1e-9);
     double rMax = 0;
     bool unbounded = false;
     for (int t = 0; t < kTiers; t++)
@@ -224,22 +244,24 @@ void SharedLandmarkMap::candidatesNear(double cx, double cy,
         if (!(r < inf))
         {
             unbounded = true;
-            boxes[t] = {std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max(),
-                        std::numeric_limits<int32_t>::min(), std::numeric_limits<int32_t>::max(),
-                        inf};
+            rings[t] = {inf, inf, inf};
             continue;
         }
-        boxes[t] = {cellCoordinate(cx - r), cellCoordinate(cx + r), cellCoordinate(cy - r),
-                    cellCoordinate(cy + r), r * r};
-        rMax = std::max(rMax, r);
+        rings[t] = {r > s ? (r - s) * (r - s) : -1, (r + s) * (r + s), r * r};
+        rMax = std::max(rMax, r + s);
     }
     const auto consider = [&](const Entry& e)
     {
-        const Box& b = boxes[e.tier];
-        if (e.cx < b.x0 || e.cx > b.x1 || e.cy < b.y0 || e.cy > b.y1) return;
-        const Vector2& m = (*this)[e.index].mean;
-        const double dx = m[0] - cx, dy = m[1] - cy;
-        if (dx * dx + dy * dy <= b.r2 || b.r2 == inf) out.push_back(e.index);
+        const Ring& g = rings[e.tier];
+        const double ex = e.x - cx, ey = e.y - cy, d2 = ex * ex + ey * ey;
+        if (d2 > g.out2) return;
+        if (d2 > g.in2)
+        {  // near the edge: the landmark's own mean decides, exactly as without the slack
+            const Vector2& m = (*this)[e.index].mean;
+            const double dx = m[0] - cx, dy = m[1] - cy;
+            if (!(dx * dx + dy * dy <= g.r2 || g.r2 == inf)) return;
+        }
+        out.push_back(e.index);
     };
     const int32_t x0 = cellCoordinate(cx - rMax), x1 = cellCoordinate(cx + rMax);
     const int32_t y0 = cellCoordinate(cy - rMax), y1 = cellCoordinate(cy + rMax);

@@ -39,14 +39,6 @@ Matrix3 composeJacobianIncrement(const TPose2D& a)
     return J;
 }
 
-namespace
-{
-/** Sensor position in the world and d(position)/d(phi) of the robot. */
-struct SensorInWorld
-{
-    double px, py, theta;  //!< sensor position [m] and heading [rad]
-    double dpx_dphi, dpy_dphi;
-};
 SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor)
 {
     const double c = std::cos(x.phi), s = std::sin(x.phi);
@@ -54,11 +46,14 @@ SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor)
     const double oy = s * sensor.x + c * sensor.y;
     return {x.x + ox, x.y + oy, x.phi + sensor.phi, -oy, ox};
 }
-}  // namespace
 
 RangeBearingPrediction predictMeasurement(const TPose2D& x, const TPose2D& sensor, const Vector2& m)
 {
-    const SensorInWorld sw = sensorInWorld(x, sensor);
+    return predictMeasurement(sensorInWorld(x, sensor), m);
+}
+
+RangeBearingPrediction predictMeasurement(const SensorInWorld& sw, const Vector2& m)
+{
     const double dx = m[0] - sw.px, dy = m[1] - sw.py;
     const double q = dx * dx + dy * dy, r = std::sqrt(q);
 

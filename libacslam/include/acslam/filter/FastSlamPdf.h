@@ -488,9 +488,10 @@ private:
     /** Removes the landmarks `indices` (sorted descending, unique) from p's map, keeping
      * p.tentative's indices valid. */
     void eraseLandmarks(FastSlamParticle& p, const std::vector<uint32_t>& indices) const;
-    /** m against landmark i seen from x (prediction, Q, likelihood with S including H_x
-     * poseCov H_x^T when poseCov is given); false: CESLAM's visibility check skips it. */
-    bool evaluateLandmark(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov,
+    /** m against landmark i seen from x (the sensor's pose: sensorInWorld(); prediction, Q,
+     * likelihood with S including H_x poseCov H_x^T when poseCov is given); false: CESLAM's
+     * visibility check skips it. */
+    bool evaluateLandmark(const FastSlamParticle& p, const SensorInWorld& x, const Matrix3* poseCov,
                           const Measurement& m, size_t i, bool checkVisibility,
                           Association& out) const;
     /** The most likely landmark for `m` seen from `x` that passes the gate (known IDs: the

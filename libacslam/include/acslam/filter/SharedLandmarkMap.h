@@ -119,7 +119,13 @@ private:
         int32_t cx, cy;  //!< cell
         uint32_t index;  //!< landmark index
         int32_t tier;
+        /** The landmark's mean when filed, within slack() of its mean now: candidatesNear()
+         * decides most entries from it without reading the landmark. */
+        double x, y;
     };
+    /** How far a landmark's mean may move from the position its entry holds before it is
+     * re-filed [m]: 1/64 of a cell. */
+    double slack() const { return m_cellSize / 64; }
     /** kBucketsPerChunk buckets, stored back to back: bucket b is entries[start[b], start[b+1]). */
     struct BucketChunk
     {
@@ -133,6 +139,8 @@ private:
         uint32_t count = 0;                                //!< landmarks filed
     };
 
+    /** The entry of landmark `index` filed in cell (cx, cy) (throws if there is none). */
+    const Entry& entryOf(const Grid& g, uint32_t index, int32_t cx, int32_t cy) const;
     Landmark& writable(size_t i);
     void afterWrite(size_t i, const Vector2& mean, int tier, const Landmark& lm);
     int32_t cellCoordinate(double v) const;

@@ -45,11 +45,22 @@ struct RangeBearingPrediction
     Matrix2 H_m;   //!< dg/dm, with respect to the landmark (mx, my)
 };
 
+/** Where a sensor mounted at `sensor` on a robot at x is, with the derivative of its position
+ * by the robot's heading: the part of predictMeasurement() shared by every landmark. */
+struct SensorInWorld
+{
+    double px, py, theta;  //!< sensor position [m] and heading [rad] (not wrapped)
+    double dpx_dphi, dpy_dphi;
+};
+SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor);
+
 /** g(x, m): the measurement of landmark m from robot pose x through a sensor mounted at
  * `sensor` on the robot, with both Jacobians. Undefined (division by zero) when the landmark
  * coincides with the sensor; callers never initialize landmarks at range 0. */
 RangeBearingPrediction predictMeasurement(const TPose2D& x, const TPose2D& sensor,
                                           const Vector2& m);
+/** The same from sensorInWorld(x, sensor), computed once for many landmarks (bit-identical). */
+RangeBearingPrediction predictMeasurement(const SensorInWorld& sw, const Vector2& m);
 
 /** g^-1(x, z): the landmark position seen at measurement z, with Jacobians. */
 struct InverseRangeBearing
