@@ -46,13 +46,6 @@ double largestRelativeEigenvalue(const Matrix2& S, const Matrix2& A)
     return 0.5 * (tr + std::sqrt(std::max(0.0, tr * tr - 4 * det)));
 }
 
-/** One window observation as seen from the particle's path. */
-struct Seen
-{
-    TPose2D pose;      //!< the pose it was made from
-    Matrix3 relative;  //!< covariance of the current pose relative to that one
-    bool usable = false;
-};
 }  // namespace
 
 ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath& path, size_t step,
@@ -68,17 +61,54 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     if (m_opt.mode == LoopClosureMode::None || path.empty() || path.end() != step ||
         window.size() < minPairs || map.empty())
         return out;
+    const bool knownIds = indexOfId != nullptr;
+    const ObservationPoses poses = observationPoses(path, step, prior, window);
+    out.verdict = ClosureVerdict::JustClosed;
+    if (justClosed(path, step, sync, window)) return out;
+    const OldLandmarks around =
+        oldLandmarks(map, path, step, prior, window, sync, indexOfId, poses.reach);
+    out.verdict = ClosureVerdict::NoOld;
+    if (around.old.empty()) return out;
+    const DriftGate gate = driftGate(map, prior, window, poses, around.old, knownIds);
+    out.verdict = ClosureVerdict::FewCandidates;
+    if (gate.withCandidates < minPairs) return out;
+    const JointMatch match = jointMatch(map, prior, window, poses, around.old, gate);
+    const JointHypothesis& h = match.best;
+    out.nodes = h.nodes;
+    out.complete = h.complete;
+    out.verdict = ClosureVerdict::FewPairs;
+    if (h.pairs.size() < minPairs) return out;
+
+    out.detected = true;
+    out.step = step;
+    out.delta = h.delta;
+    out.driftCov = match.problem.priorCov;
+    out.anchor = path.begin();
+    for (const auto& [o, k] : h.pairs)
+    {
+        out.pairs.emplace_back(o, around.old[k].index);
+        out.anchor = std::max<size_t>(out.anchor, map[around.old[k].index].seen);
+    }
+    out.chance = chance(match, gate, around.old.size(), poses.reach, window);
+    out.verdict = judge(h, out.chance, knownIds,
+                        [&] { return contradictions(map, around.near, out, prior, window); });
+    out.accepted = out.verdict == ClosureVerdict::Accepted;
+    if (out.accepted) out.logWeight = -0.5 * h.delta.dot(out.driftCov.inverse() * h.delta);
+    return out;
+}
+
+ObservationPoses LoopCloser::observationPoses(const SharedPath& path, size_t step,
+                                              const PoseGaussian& prior,
+                                              const std::vector<ClosureObservation>& window) const
+{
+    ObservationPoses poses;
+    poses.from.resize(window.size());
     const size_t last = step - 1;
     const Vector2 pt(prior.mean.x, prior.mean.y);
-
-    // Where each observation was made from, and how far the current pose may have moved
-    // relative to that pose.
-    std::vector<Seen> from(window.size());
-    double reach = 0;  // farthest any observation can point from the current position
     for (size_t o = 0; o < window.size(); o++)
     {
         const size_t s = window[o].step;
-        Seen& f = from[o];
+        ObservationPose& f = poses.from[o];
         if (s == step)
         {
             f = {prior.mean, Matrix3::Zero(), true};
@@ -88,31 +118,42 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
             f = {path[s].pose, path.drift(s, last, pt, m_opt.drift_noise) + prior.cov, true};
         }
         if (!f.usable) continue;
-        reach = std::max(reach, std::hypot(f.pose.x - pt.x(), f.pose.y - pt.y()) + window[o].z[0] +
-                                    std::hypot(window[o].sensor.x, window[o].sensor.y));
+        poses.reach = std::max(poses.reach, std::hypot(f.pose.x - pt.x(), f.pose.y - pt.y()) +
+                                                window[o].z[0] +
+                                                std::hypot(window[o].sensor.x, window[o].sensor.y));
     }
+    return poses;
+}
 
-    // The old landmarks near enough, each with the drift since it was last seen.
-    struct Old
-    {
-        uint32_t index;
-        Matrix3 D;
-    };
-    std::vector<Old> old;
+namespace
+{
+/** Twice the window's largest sensor range (0 if all are unlimited). */
+double sensorTravelOf(const std::vector<ClosureObservation>& window)
+{
     double sensorTravel = 0;
     for (const auto& w : window) sensorTravel = std::max(sensorTravel, 2 * w.maxRange);
-    const double minTravel = m_opt.min_travel > 0 ? m_opt.min_travel : sensorTravel;
-    if (sync.closed != UINT32_MAX && path.has(sync.closed) &&
-        path[last].travelled - path[sync.closed].travelled < minTravel / 2)
-        return out;  // just closed a loop
-    const auto consider = [&](uint32_t i)
-    {
-        const Landmark& lm = map[i];
-        if (static_cast<size_t>(lm.seen) + 1 >= step) return;  // seen last step: not old
-        if (!leftBehind(path, lm.seen, sensorTravel)) return;
-        old.push_back({i, capped(driftSince(path, step, prior, lm.seen, sync, m_opt.drift_noise))});
-    };
-    std::vector<uint32_t> near;
+    return sensorTravel;
+}
+}  // namespace
+
+bool LoopCloser::justClosed(const SharedPath& path, size_t step, const ClosureSync& sync,
+                            const std::vector<ClosureObservation>& window) const
+{
+    const double minTravel = m_opt.min_travel > 0 ? m_opt.min_travel : sensorTravelOf(window);
+    const size_t last = step - 1;
+    return sync.closed != UINT32_MAX && path.has(sync.closed) && path.has(last) &&
+           path[last].travelled - path[sync.closed].travelled < minTravel / 2;
+}
+
+OldLandmarks LoopCloser::oldLandmarks(const SharedLandmarkMap& map, const SharedPath& path,
+                                      size_t step, const PoseGaussian& prior,
+                                      const std::vector<ClosureObservation>& window,
+                                      const ClosureSync& sync,
+                                      const std::function<int(int32_t)>* indexOfId,
+                                      double reach) const
+{
+    OldLandmarks around;
+    std::vector<uint32_t>& near = around.near;
     if (indexOfId)
     {
         for (const auto& w : window)
@@ -127,21 +168,29 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     {
         std::array<double, SharedLandmarkMap::kTiers> radius;
         radius.fill(reach + m_opt.max_jump);
-        map.candidatesNear(pt.x(), pt.y(), radius, near);
+        map.candidatesNear(prior.mean.x, prior.mean.y, radius, near);
     }
-    for (const uint32_t i : near) consider(i);
-    if (old.empty()) return out;
-
-    // Per observation, the old landmarks its drift gate accepts, and for which the drift
-    // matters (else the usual association finds them).
-    struct Candidate
+    const double sensorTravel = sensorTravelOf(window);
+    for (const uint32_t i : near)
     {
-        double d2;
-        uint32_t old;
-    };
-    std::vector<std::vector<Candidate>> cands(window.size());
-    size_t withCandidates = 0;
-    size_t widest = 0;
+        const Landmark& lm = map[i];
+        if (static_cast<size_t>(lm.seen) + 1 >= step) continue;  // seen last step: not old
+        if (!leftBehind(path, lm.seen, sensorTravel)) continue;
+        around.old.push_back(
+            {i, capped(driftSince(path, step, prior, lm.seen, sync, m_opt.drift_noise))});
+    }
+    return around;
+}
+
+DriftGate LoopCloser::driftGate(const SharedLandmarkMap& map, const PoseGaussian& prior,
+                                const std::vector<ClosureObservation>& window,
+                                const ObservationPoses& poses, const std::vector<OldLandmark>& old,
+                                bool knownIds) const
+{
+    DriftGate gate;
+    gate.candidates.resize(window.size());
+    const Vector2 pt(prior.mean.x, prior.mean.y);
+    size_t& widest = gate.widest;
     // A radius about each measured point beyond which no old landmark can pass its drift gate
     // (a Cartesian bound of the gate below, with a margin), so that most pairs cost no
     // prediction: per landmark, its drift's position and heading deviations.
@@ -156,51 +205,60 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     const double g = std::sqrt(m_gate2);
     for (size_t o = 0; o < window.size(); o++)
     {
-        if (!from[o].usable) continue;
+        const ObservationPose& from = poses.from[o];
+        if (!from.usable) continue;
         const auto& w = window[o];
-        const TPose2D sw = compose(from[o].pose, w.sensor);
+        const TPose2D sw = compose(from.pose, w.sensor);
         const Vector2 c(sw.x + w.z[0] * std::cos(sw.phi + w.z[1]),
                         sw.y + w.z[0] * std::sin(sw.phi + w.z[1]));
         const double lever = (c - pt).norm();
-        const Matrix3& rel = from[o].relative;
+        const Matrix3& rel = from.relative;
         const double own = std::sqrt(w.R(0, 0)) + w.z[0] * std::sqrt(w.R(1, 1)) +
                            std::sqrt(std::max(rel(0, 0), rel(1, 1)) + std::abs(rel(0, 1))) +
                            (lever + w.z[0]) * std::sqrt(std::max(rel(2, 2), 0.0));
+        std::vector<GateCandidate>& cands = gate.candidates[o];
         for (size_t k = 0; k < old.size(); k++)
         {
             const Landmark& lm = map[old[k].index];
-            if (indexOfId && lm.id != w.id) continue;
+            if (knownIds && lm.id != w.id) continue;
             const double reachable =
                 2 * g * (spread[k].first + lever * spread[k].second + own) + 1e-6;
-            if (!indexOfId && (lm.mean - c).squaredNorm() > reachable * reachable) continue;
-            const RangeBearingPrediction pred = predictMeasurement(from[o].pose, w.sensor, lm.mean);
-            const Matrix23 H = pred.H_x * movedJacobian(from[o].pose, pt, Vector3::Zero());
+            if (!knownIds && (lm.mean - c).squaredNorm() > reachable * reachable) continue;
+            const RangeBearingPrediction pred = predictMeasurement(from.pose, w.sensor, lm.mean);
+            const Matrix23 H = pred.H_x * movedJacobian(from.pose, pt, Vector3::Zero());
             const Matrix2 Q = innovationCovariance(lm, pred, w.R) +
-                              pred.H_x * from[o].relative * pred.H_x.transpose();
+                              pred.H_x * from.relative * pred.H_x.transpose();
             const Matrix2 usual = Q + H * prior.cov * H.transpose();
             const Matrix2 A = H * (old[k].D - prior.cov) * H.transpose();
             if (!(largestRelativeEigenvalue(usual, A) > m_opt.drift_ratio)) continue;
             const Vector2 nu = innovation(w.z, pred.z);
             const double d2 = nu.dot((usual + A).inverse() * nu);
             if (!(d2 <= m_gate2)) continue;
-            cands[o].push_back({d2, static_cast<uint32_t>(k)});
+            cands.push_back({d2, static_cast<uint32_t>(k)});
             if (old[k].D.trace() > old[widest].D.trace()) widest = k;
         }
-        if (!cands[o].empty()) withCandidates++;
+        if (!cands.empty()) gate.withCandidates++;
+        std::sort(cands.begin(), cands.end(),
+                  [](const GateCandidate& a, const GateCandidate& b) { return a.d2 < b.d2; });
     }
-    if (withCandidates < minPairs) return out;
+    return gate;
+}
 
-    JointProblem problem;
-    problem.priorCov = old[widest].D;
+JointMatch LoopCloser::jointMatch(const SharedLandmarkMap& map, const PoseGaussian& prior,
+                                  const std::vector<ClosureObservation>& window,
+                                  const ObservationPoses& poses,
+                                  const std::vector<OldLandmark>& old, const DriftGate& gate) const
+{
+    JointMatch match;
+    JointProblem& problem = match.problem;
+    problem.priorCov = old[gate.widest].D;
     problem.candidates.resize(window.size());
     for (size_t o = 0; o < window.size(); o++)
-    {
-        std::sort(cands[o].begin(), cands[o].end(),
-                  [](const Candidate& a, const Candidate& b) { return a.d2 < b.d2; });
-        for (const Candidate& c : cands[o]) problem.candidates[o].push_back(c.old);
-    }
+        for (const GateCandidate& c : gate.candidates[o]) problem.candidates[o].push_back(c.old);
+    const Vector2 pt(prior.mean.x, prior.mean.y);
     problem.predict =
-        [&](uint32_t o, uint32_t k, const Vector3& delta, Vector2& nu, Matrix23& H, Matrix2& Q)
+        [&map, &window, &from = poses.from, &old, pt](uint32_t o, uint32_t k, const Vector3& delta,
+                                                      Vector2& nu, Matrix23& H, Matrix2& Q)
     {
         const auto& w = window[o];
         const Landmark& lm = map[old[k].index];
@@ -215,57 +273,60 @@ ClosureOutcome LoopCloser::detect(const SharedLandmarkMap& map, const SharedPath
     jo.individualGate2 = m_gate2;
     jo.jointProbability = m_opt.joint_probability;
     jo.maxNodes = m_opt.max_nodes;
-    const JointHypothesis h = jointCompatibility(problem, jo);
-    out.nodes = h.nodes;
-    out.complete = h.complete;
-    if (h.pairs.size() < minPairs) return out;
+    match.best = jointCompatibility(problem, jo);
+    return match;
+}
 
-    out.detected = true;
-    out.step = step;
-    out.delta = h.delta;
-    out.driftCov = problem.priorCov;
-    out.anchor = path.begin();
+/* How many matches as large as this one chance would give: the seeds (two pairings fix a
+ * correction) times, for each further pairing, the chance that some old landmark falls in
+ * its gate (the landmarks' density times the gate's area in the plane). */
+double LoopCloser::chance(const JointMatch& match, const DriftGate& gate, size_t oldCount,
+                          double reach, const std::vector<ClosureObservation>& window) const
+{
+    const JointHypothesis& h = match.best;
+    size_t seeds = 0;
+    for (const auto& c : gate.candidates) seeds += c.size();
+    std::vector<double> area;
     for (const auto& [o, k] : h.pairs)
     {
-        out.pairs.emplace_back(o, old[k].index);
-        out.anchor = std::max<size_t>(out.anchor, map[old[k].index].seen);
+        Vector2 nu;
+        Matrix23 H;
+        Matrix2 Q;
+        match.problem.predict(o, k, h.delta, nu, H, Q);
+        const Matrix2 S = H * h.cov * H.transpose() + Q;
+        area.push_back(M_PI * m_gate2 * window[o].z[0] * std::sqrt(std::max(0.0, S.determinant())));
     }
-    // How many matches as large as this one chance would give: the seeds (two pairings fix a
-    // correction) times, for each further pairing, the chance that some old landmark falls in
-    // its gate (the landmarks' density times the gate's area in the plane).
-    {
-        const double radius = reach + m_opt.max_jump;
-        const double density = static_cast<double>(old.size()) / (M_PI * radius * radius);
-        double seeds = 0;
-        for (const auto& c : cands) seeds += static_cast<double>(c.size());
-        std::vector<double> area;
-        for (const auto& [o, k] : h.pairs)
-        {
-            Vector2 nu;
-            Matrix23 H;
-            Matrix2 Q;
-            problem.predict(o, k, h.delta, nu, H, Q);
-            const Matrix2 S = H * h.cov * H.transpose() + Q;
-            area.push_back(M_PI * m_gate2 * window[o].z[0] *
-                           std::sqrt(std::max(0.0, S.determinant())));
-        }
-        std::sort(area.begin(), area.end());
-        double chance = 0.5 * seeds * seeds;
-        for (size_t j = 0; j + 2 < area.size(); j++) chance *= std::min(1.0, density * area[j]);
-        const double others = static_cast<double>(withCandidates) - 2;
-        for (size_t j = 0; j + 2 < area.size(); j++)
-            chance *= (others - static_cast<double>(j)) / static_cast<double>(j + 1);
-        out.chance = chance;
-    }
-    // Applied only if the match asks for a correction that its own uncertainty cannot explain.
+    return expectedChanceMatches(oldCount, reach + m_opt.max_jump, seeds, gate.withCandidates,
+                                 std::move(area));
+}
+
+double LoopCloser::expectedChanceMatches(size_t oldCount, double radius, size_t seeds,
+                                         size_t withCandidates, std::vector<double> areas)
+{
+    const double density = static_cast<double>(oldCount) / (M_PI * radius * radius);
+    std::sort(areas.begin(), areas.end());
+    const double s = static_cast<double>(seeds);
+    double chance = 0.5 * s * s;
+    for (size_t j = 0; j + 2 < areas.size(); j++) chance *= std::min(1.0, density * areas[j]);
+    const double others = static_cast<double>(withCandidates) - 2;
+    for (size_t j = 0; j + 2 < areas.size(); j++)
+        chance *= (others - static_cast<double>(j)) / static_cast<double>(j + 1);
+    return chance;
+}
+
+// Applied only if the match asks for a correction that its own uncertainty cannot explain.
+ClosureVerdict LoopCloser::judge(const JointHypothesis& h, double chance, bool knownIds,
+                                 const std::function<size_t()>& contradictions) const
+{
     const double significance = h.delta.dot(h.cov.inverse() * h.delta);
-    out.accepted = significance > mrpt::math::chi2inv(m_opt.joint_probability, 3) &&
-                   std::hypot(h.delta[0], h.delta[1]) <= m_opt.max_jump &&
-                   std::abs(h.delta[2]) <= m_opt.max_turn &&
-                   (indexOfId || out.chance <= m_opt.max_chance) &&
-                   contradictions(map, near, out, prior, window) < 2;
-    if (out.accepted) out.logWeight = -0.5 * h.delta.dot(out.driftCov.inverse() * h.delta);
-    return out;
+    if (!(significance > mrpt::math::chi2inv(m_opt.joint_probability, 3)))
+        return ClosureVerdict::Insignificant;
+    if (!(std::hypot(h.delta[0], h.delta[1]) <= m_opt.max_jump) ||
+        !(std::abs(h.delta[2]) <= m_opt.max_turn))
+        return ClosureVerdict::TooLarge;
+    if (!knownIds && !(chance <= m_opt.max_chance)) return ClosureVerdict::Chance;
+    if (contradictions() >= 2) return ClosureVerdict::Contradicted;
+    return ClosureVerdict::Accepted;
 }
 
 /* A correction moves the pose away from the landmarks it is tracking now. Those created since
