@@ -14,6 +14,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -714,6 +715,107 @@ TEST_CASE("closure: detect closes a hand-made loop with the correction the drift
     // Without closure, nothing is checked.
     w.options.mode = LoopClosureMode::None;
     CHECK(w.detect().verdict == ClosureVerdict::Off);
+}
+
+namespace
+{
+/** An aliasing world on the hand-made loop: a place A of five landmarks (last seen at step 2),
+ * and B, a copy of three of them 6 m further along x, last seen at step 20. The robot is at A
+ * (4 m behind its prior: the drift), so that B's copy is 2 m ahead: a smaller correction, the
+ * one the joint match prefers when it sees only the three A shares with B. Two landmarks the
+ * robot tracks now (created at step 10, seen last step) fit its prior pose. */
+struct AliasWorld : LoopWorld
+{
+    const std::vector<Vector2> shared = {{8, 1}, {9.5, -1.5}, {11, 0.5}};  //!< in A and in B
+    const std::vector<Vector2> onlyA = {{6, -5}, {10, 6}};
+    const std::vector<Vector2> tracked = {{-3, 8}, {-3, -8}};
+    const Vector2 shift{6, 0};      //!< from A to B
+    const TPose2D truth{-4, 0, 0};  //!< the robot is at A
+    std::vector<uint32_t> a, b;     //!< landmark indices of A and B
+
+    AliasWorld()
+    {
+        for (const Vector2& m : shared) a.push_back(landmark(m.x(), m.y(), 1, 2));
+        for (const Vector2& m : onlyA) a.push_back(landmark(m.x(), m.y(), 1, 2));
+        for (const Vector2& m : shared) b.push_back(landmark(m.x() + shift.x(), m.y(), 15, 20));
+        for (const Vector2& m : tracked) landmark(m.x(), m.y(), 10, 59);
+    }
+    /** The robot's measurements: of A's shared landmarks (and with `all`, of the rest of A)
+     * from where it is, and (with `tracking`) of the tracked ones, which fit its prior. */
+    void measure(bool all, bool tracking)
+    {
+        window.clear();
+        for (const Vector2& m : shared) see(truth, m);
+        if (all)
+            for (const Vector2& m : onlyA) see(truth, m);
+        if (tracking)
+            for (const Vector2& m : tracked) see(prior.mean, m);
+    }
+};
+
+/** Whether every pairing of `c` is with a landmark of `set`. */
+bool pairsWith(const ClosureOutcome& c, const std::vector<uint32_t>& set)
+{
+    return !c.pairs.empty() &&
+           std::all_of(c.pairs.begin(), c.pairs.end(),
+                       [&](const auto& q)
+                       { return std::find(set.begin(), set.end(), q.second) != set.end(); });
+}
+}  // namespace
+
+TEST_CASE("false closure: in an aliasing world the wrong joint match is found and rejected",
+          "[closure][closure-false]")
+{
+    AliasWorld w;
+    w.measure(false, true);  // A's three shared landmarks, and the two tracked ones
+    const ClosureOutcome c = w.detect();
+    INFO("verdict " << int(c.verdict) << ", chance " << c.chance << ", delta "
+                    << c.delta.transpose());
+    // The joint match pairs the three measurements with B's copy: 2 m ahead, not A's 4 m back.
+    REQUIRE(c.detected);
+    CHECK(c.pairs.size() == 3);
+    CHECK(pairsWith(c, w.b));
+    CHECK(c.delta[0] == Approx(2).margin(0.15));
+    CHECK(c.anchor == 20);
+    // Three pairings among eight old landmarks in the drift gates are what chance gives.
+    CHECK(c.chance > w.options.max_chance);
+    CHECK(c.verdict == ClosureVerdict::Chance);
+    CHECK_FALSE(c.accepted);
+    // The tracked landmarks, created before B was last seen, fit only the uncorrected pose.
+    const std::vector<uint32_t> all = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+    CHECK(w.closer().contradictions(w.map, all, c, w.prior, w.window) == 2);
+    // With the chance test off, the contradictions alone reject it.
+    w.options.max_chance = 1e9;
+    const ClosureOutcome d = w.detect();
+    CHECK(pairsWith(d, w.b));
+    CHECK(d.verdict == ClosureVerdict::Contradicted);
+    CHECK_FALSE(d.accepted);
+    // Without them (and without the chance test) the wrong match would be applied.
+    w.measure(false, false);
+    const ClosureOutcome e = w.detect();
+    CHECK(pairsWith(e, w.b));
+    CHECK(e.verdict == ClosureVerdict::Accepted);
+}
+
+TEST_CASE("false closure control: the true closure of the aliasing world is accepted",
+          "[closure][closure-false]")
+{
+    AliasWorld w;
+    w.measure(true, true);  // all five of A, and the two tracked ones
+    const ClosureOutcome c = w.detect();
+    INFO("verdict " << int(c.verdict) << ", chance " << c.chance << ", delta "
+                    << c.delta.transpose());
+    REQUIRE(c.detected);
+    CHECK(c.pairs.size() == 5);
+    CHECK(pairsWith(c, w.a));
+    CHECK(c.delta[0] == Approx(-4).margin(0.15));
+    CHECK(std::abs(c.delta[1]) < 0.15);
+    CHECK(c.anchor == 2);  // the tracked landmarks were created on the loop: they move with it
+    CHECK(c.chance < w.options.max_chance);
+    const std::vector<uint32_t> all = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+    CHECK(w.closer().contradictions(w.map, all, c, w.prior, w.window) == 0);
+    CHECK(c.verdict == ClosureVerdict::Accepted);
+    CHECK(c.accepted);
 }
 
 TEST_CASE("long-loop: loop closure joins the map where the filter without it duplicates it",
