@@ -818,6 +818,51 @@ TEST_CASE("false closure control: the true closure of the aliasing world is acce
     CHECK(c.accepted);
 }
 
+TEST_CASE("closure: the joint match's prior is the widest drift of a landmark in a drift gate",
+          "[closure][closure-steps]")
+{
+    // The drift gate: landmark 0, the oldest and widest, is in no gate.
+    SharedLandmarkMap map;
+    for (const Vector2 m : {Vector2(-10, -10), Vector2(10.5, 0), Vector2(10, 2)})
+    {
+        Landmark lm;
+        lm.mean = m;
+        lm.cov = 1e-4 * Matrix2::Identity();
+        map.push_back(lm);
+    }
+    PoseGaussian prior;
+    prior.mean = {0, 0, 0};
+    prior.cov = Vector3(1e-4, 1e-4, 1e-6).asDiagonal();
+    const Matrix3 D1 = Vector3(1, 1, 1e-3).asDiagonal(), D2 = Vector3(2, 2, 1e-3).asDiagonal();
+    const std::vector<OldLandmark> old = {{0, 9 * D1}, {1, D1}, {2, D2}};
+    const std::vector<ClosureObservation> window = {observation(7, 10, 0)};
+    ObservationPoses poses;
+    poses.from = {{prior.mean, Matrix3::Zero(), true}};
+    const LoopCloser closer({}, kGate2);
+    const DriftGate gate = closer.driftGate(map, prior, window, poses, old, false);
+    REQUIRE(gate.candidates[0].size() == 2);
+    CHECK(gate.widest == 2);  // not 0, which no measurement can pair with
+    CHECK(closer.jointMatch(map, prior, window, poses, old, gate).problem.priorCov == D2);
+
+    // In detect: the loop of the hand-made world, with a landmark last seen at step 0 (more
+    // drift than those of step 2) that no measurement points at.
+    LoopWorld w;
+    w.landmark(-10, -12, 0, 0);
+    const std::vector<Vector2> place = {{7, 2}, {9, -3}, {12, 1}, {14, -2}, {10, 4}};
+    for (const Vector2& m : place) w.landmark(m.x(), m.y(), 1, 2);
+    const Vector3 delta(1.5, -1.0, mrpt::DEG2RAD(2));
+    for (const Vector2& m : place) w.see({delta[0], delta[1], delta[2]}, m);
+    const ClosureOutcome c = w.detect();
+    REQUIRE(c.accepted);
+    CHECK(pairsWith(c, {1, 2, 3, 4, 5}));
+    const Matrix3 paired = w.closer().capped(
+        LoopCloser::driftSince(w.path, LoopWorld::kStep, w.prior, 2, w.sync, PathNoise::Motion));
+    const Matrix3 unpaired = w.closer().capped(
+        LoopCloser::driftSince(w.path, LoopWorld::kStep, w.prior, 0, w.sync, PathNoise::Motion));
+    REQUIRE(unpaired.trace() > paired.trace());
+    CHECK(c.driftCov == paired);
+}
+
 TEST_CASE("long-loop: loop closure joins the map where the filter without it duplicates it",
           "[closure][slam]")
 {

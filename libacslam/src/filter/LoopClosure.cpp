@@ -235,7 +235,7 @@ DriftGate LoopCloser::driftGate(const SharedLandmarkMap& map, const PoseGaussian
             const double d2 = nu.dot((usual + A).inverse() * nu);
             if (!(d2 <= m_gate2)) continue;
             cands.push_back({d2, static_cast<uint32_t>(k)});
-            if (old[k].D.trace() > old[widest].D.trace()) widest = k;
+            if (widest == DriftGate::kNone || old[k].D.trace() > old[widest].D.trace()) widest = k;
         }
         if (!cands.empty()) gate.withCandidates++;
         std::sort(cands.begin(), cands.end(),
@@ -251,7 +251,7 @@ JointMatch LoopCloser::jointMatch(const SharedLandmarkMap& map, const PoseGaussi
 {
     JointMatch match;
     JointProblem& problem = match.problem;
-    problem.priorCov = old[gate.widest].D;
+    if (gate.widest != DriftGate::kNone) problem.priorCov = old[gate.widest].D;
     problem.candidates.resize(window.size());
     for (size_t o = 0; o < window.size(); o++)
         for (const GateCandidate& c : gate.candidates[o]) problem.candidates[o].push_back(c.old);

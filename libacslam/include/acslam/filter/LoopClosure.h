@@ -194,9 +194,11 @@ struct DriftGate
     /** Per window observation, its candidates, smallest d2 first. */
     std::vector<std::vector<GateCandidate>> candidates;
     size_t withCandidates = 0;  //!< observations with at least one candidate
-    /** The old landmark (index into OldLandmarks::old) whose drift is the widest (trace),
-     * whose drift is the joint match's prior of the correction. */
-    size_t widest = 0;
+    static constexpr size_t kNone = SIZE_MAX;
+    /** Of the old landmarks the gate pairs with some observation (an index into
+     * OldLandmarks::old), the one of the widest drift (trace): the joint match's prior of the
+     * correction, which then covers every pairing it may choose; kNone: no candidate. */
+    size_t widest = kNone;
 };
 
 /** The joint match of the gated pairings (LoopCloser::jointMatch()). */
@@ -280,8 +282,8 @@ public:
 
     /** Step (d): JCBB (jointCompatibility()) over the gated pairings, with a correction of
      * the current pose that moves every observation pose rigidly about the current
-     * position, and the widest candidate's drift as its prior. The problem's predict()
-     * refers to the arguments, which must outlive the result. */
+     * position, and the drift of the gate's widest candidate (DriftGate::widest) as its
+     * prior. The problem's predict() refers to the arguments, which must outlive the result. */
     JointMatch jointMatch(const SharedLandmarkMap& map, const PoseGaussian& prior,
                           const std::vector<ClosureObservation>& window,
                           const ObservationPoses& poses, const std::vector<OldLandmark>& old,
