@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file test_loop_closure.cpp
  * @brief The path's drift sums against brute force, its copy-on-write and window, the joint
- * compatibility search, the relaxation and merging of a closure, and loop closure in the filter
- * on the bundled long-loop dataset.
+ * compatibility search, each step of LoopCloser::detect on hand-made maps and paths, false
+ * closures in an aliasing world, the relaxation and merging of a closure, and loop closure in
+ * the filter on the bundled long-loop dataset.
  */
 #include <acslam/data/RawlogReader.h>
 #include <acslam/evaluation/SlamRun.h>
