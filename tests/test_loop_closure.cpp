@@ -666,7 +666,7 @@ TEST_CASE(
     prior.mean = {0, 0, 0};
     prior.cov = Vector3(1e-3, 1e-3, 1e-5).asDiagonal();
     std::vector<ClosureObservation> window;
-    for (const Vector2 m : {Vector2(5, 3), Vector2(5, -3), Vector2(-4, 6), Vector2(20, 0)})
+    for (const Vector2& m : {Vector2(5, 3), Vector2(5, -3), Vector2(-4, 6), Vector2(20, 0)})
     {
         const Vector2 z = predictMeasurement(prior.mean, {0, 0, 0}, m).z;
         window.push_back(observation(10, z[0], z[1]));
@@ -824,7 +824,7 @@ TEST_CASE("closure: the joint match's prior is the widest drift of a landmark in
 {
     // The drift gate: landmark 0, the oldest and widest, is in no gate.
     SharedLandmarkMap map;
-    for (const Vector2 m : {Vector2(-10, -10), Vector2(10.5, 0), Vector2(10, 2)})
+    for (const Vector2& m : {Vector2(-10, -10), Vector2(10.5, 0), Vector2(10, 2)})
     {
         Landmark lm;
         lm.mean = m;
