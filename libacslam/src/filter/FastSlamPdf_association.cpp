@@ -90,15 +90,20 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
     }
     const double s = std::sqrt(m.sensor.x * m.sensor.x + m.sensor.y * m.sensor.y), zr = m.z[0];
     if (!(zr >= 0)) return false;
+    // The lateral bound grows with rMax, so the widest tier's rMax serves every tier: each
+    // tier's two square roots are then independent (no wait on the first for the second).
+    int top = -1;
     for (int t = 0; t < SharedLandmarkMap::kTiers; t++)
+        if (map.tierBound(t) >= 0) top = t;
+    if (top < 0) return true;  // no landmark
+    const double a = m.R(0, 0) + Lxy + 2 * C * s + Spp * s * s;
+    const double rMax = zr + g * std::sqrt(map.tierBound(top) + a), rs = rMax + s;
+    const double b = rMax * rMax * m.R(1, 1) + Lxy + 2 * C * rs + Spp * rs * rs;
+    for (int t = 0; t <= top; t++)
     {
         const double L = map.tierBound(t);
         if (L < 0) continue;  // empty tier
-        const double dr = g * std::sqrt(L + m.R(0, 0) + Lxy + 2 * C * s + Spp * s * s);
-        const double rMax = zr + dr, rs = rMax + s;
-        const double lateral =
-            g * std::sqrt(L + rMax * rMax * m.R(1, 1) + Lxy + 2 * C * rs + Spp * rs * rs);
-        radius[t] = (dr + lateral) * (1 + 1e-3);
+        radius[t] = g * (std::sqrt(L + a) + std::sqrt(L + b)) * (1 + 1e-3);
         if (!std::isfinite(radius[t])) return false;
     }
     return true;

@@ -47,13 +47,6 @@ int SharedLandmarkMap::tierOf(const Matrix2& cov)
     return std::min((e + 1) / 2, kTiers - 1);
 }
 
-double SharedLandmarkMap::tierBound(int t) const
-{
-    if (m_tierCount[t] == 0) return -1;
-    if (t == kTiers - 1) return m_topBound;
-    return std::ldexp(kTier0, 2 * t);
-}
-
 int32_t SharedLandmarkMap::cellCoordinate(double v) const
 {
     const double c = std::floor(v / m_cellSize);

@@ -46,6 +46,13 @@ public:
     static constexpr size_t kChunkSize = 32;  //!< landmarks per chunk
     static constexpr int kTiers = 14;         //!< covariance tiers, a factor 4 apart
     static constexpr double kTier0 = 1e-6;    //!< covariance bound of tier 0 [m^2]
+    /** kTier0 4^t, the bound of tier t (but the last, whose bound is what it holds). */
+    static constexpr std::array<double, kTiers> kTierBounds = []
+    {
+        std::array<double, kTiers> b{};
+        for (int t = 0; t < kTiers; t++) b[t] = t == 0 ? kTier0 : 4 * b[t - 1];
+        return b;
+    }();
 
     SharedLandmarkMap() = default;
     SharedLandmarkMap(const SharedLandmarkMap&) = default;  //!< shares every chunk
@@ -91,7 +98,12 @@ public:
     /** Upper bound of the largest eigenvalue of every covariance in tier t [m^2]; negative
      * when the tier is empty. The last tier's bound is the largest eigenvalueBound() stored
      * in it so far. */
-    double tierBound(int t) const;
+    double tierBound(int t) const
+    {
+        if (m_tierCount[t] == 0) return -1;
+        if (t == kTiers - 1) return m_topBound;
+        return kTierBounds[t];
+    }
 
     /** Side of the grid cells [m]; 0: no grid yet (candidatesNear() returns every index). */
     double cellSize() const { return m_cellSize; }
