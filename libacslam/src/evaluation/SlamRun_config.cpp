@@ -139,7 +139,8 @@ const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
                   "position sigma of each initial_map landmark [m]", positive, "must be > 0"),
         option<O>("random_seed", &O::random_seed, "seed of the filter's random stream"),
         option<O>("method", &O::method,
-                  "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF])"),
+                  "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF]) | "
+                  "MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])"),
         option<O>("estimate", &O::estimate,
                   "BestParticle (heaviest particle, as the paper) | WeightedMean"),
     };
