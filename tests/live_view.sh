@@ -9,6 +9,10 @@
 #    during the hold ends it, the run complete (exit 0).
 #  - Closing the window (WM_DELETE_WINDOW, as a window manager sends it: x11_close_window.py)
 #    stops a run like SIGINT: outputs kept, metrics.json "complete": false, exit 130.
+#  - Ctrl-C in the terminal (pty_ctrl_c.py types it on a pseudo terminal) while the final map
+#    waits for a key ends the process within 30 s, the run complete (exit 0).
+#  - --live-pace 0.03 on kf-slam_demo (250 steps): the run takes at least 250 x 0.03 s (a lower
+#    bound only) and writes its outputs; a bad --live-pace is a one-line error (exit 1).
 # Skips (exit 77) only where Xvfb cannot start. The screenshot is kept as live_view.png in the
 # test's working directory (the build's tests/ folder).
 # Usage: live_view.sh ACSLAM_CLI IMAGE_COLOURS SOURCE_DIR
@@ -53,7 +57,22 @@ for display in "" ":64999"; do
     fi
     [ ! -e "$work/none" ] || fail "--live without a display ran (it wrote $work/none)"
 done
-echo "no display: one-line errors, nothing run"
+# --live-pace is checked before the display.
+for pace in -1 nan inf abc 0.1s; do
+    rc=0
+    env -u DISPLAY "$cli" run --rawlog "$rawlog" --out "$work/none" --live --live-pace "$pace" \
+        >"$work/out.txt" 2>"$work/err.txt" || rc=$?
+    [ "$rc" -eq 1 ] || fail "--live-pace $pace: exit $rc, expected 1"
+    [ "$(cat "$work/err.txt")" = "acslam-cli: error: --live-pace $pace: not a number of seconds >= 0" ] ||
+        { cat "$work/err.txt"; fail "--live-pace $pace: message"; }
+done
+rc=0
+"$cli" run --rawlog "$rawlog" --out "$work/none" --live-pace 0.1 >"$work/out.txt" 2>"$work/err.txt" ||
+    rc=$?
+[ "$rc" -eq 1 ] && [ "$(cat "$work/err.txt")" = "acslam-cli: error: --live-pace: needs --live" ] ||
+    { cat "$work/err.txt"; fail "--live-pace without --live: exit $rc"; }
+[ ! -e "$work/none" ] || fail "a bad --live-pace ran (it wrote $work/none)"
+echo "no display: one-line errors, nothing run; bad --live-pace: one-line errors"
 
 # --- Xvfb -----------------------------------------------------------------------------------
 command -v Xvfb >/dev/null || { echo "SKIP: Xvfb is not installed (apt-get install xvfb)"; exit 77; }
@@ -134,3 +153,47 @@ for f in trajectory.tum landmarks.txt steps.csv config.ini map.png map.3Dscene; 
 done
 echo "live view: the scene on screen, SIGTERM ends the hold, closing the window stopped the" \
     "run after step $(field steps "$m") of 250 (exit 130, complete false)"
+
+# --- Ctrl-C in the terminal ends the held final view ----------------------------------------
+# No ACSLAM_LIVE_HOLD_S: the final map waits for a key. Retried once if the view never came.
+for attempt in 1 2; do
+    rm -rf "$work/ctrl_c"
+    rc=0
+    env -u ACSLAM_LIVE_HOLD_S python3 "$src/tests/pty_ctrl_c.py" "press a key in its window" \
+        120 30 "$work/ctrl_c.txt" "$cli" run --rawlog "$rawlog" --out "$work/ctrl_c" --live \
+        >"$work/pty.txt" || rc=$?
+    [ "$rc" -ne 2 ] && break
+    echo "attempt $attempt: the final map was not held; the run printed:"
+    cat "$work/pty.txt" "$work/ctrl_c.txt"
+    [ "$attempt" = 1 ] || fail "Ctrl-C: the final map was never held"
+done
+cat "$work/pty.txt"
+[ "$rc" -eq 0 ] || { cat "$work/ctrl_c.txt"; fail "Ctrl-C during the held final view: not ended"; }
+grep -qx "exit: 0" "$work/pty.txt" ||
+    { cat "$work/ctrl_c.txt"; fail "Ctrl-C during the held final view: expected exit 0"; }
+[ "$(field complete "$work/ctrl_c/metrics.json")" = true ] || fail "Ctrl-C: the run is not complete"
+
+# --- --live-pace: at least 250 x pace seconds -----------------------------------------------
+pace=0.03
+for attempt in 1 2; do
+    rm -rf "$work/paced"
+    rc=0
+    start=$(date +%s.%N)
+    ACSLAM_LIVE_HOLD_S=0 "$cli" run --rawlog "$rawlog" --out "$work/paced" --live \
+        --live-pace "$pace" >"$work/out.txt" 2>"$work/err.txt" || rc=$?
+    end=$(date +%s.%N)
+    [ "$rc" -eq 0 ] && break
+    echo "attempt $attempt: the paced run exited $rc:"
+    cat "$work/out.txt" "$work/err.txt"
+    [ "$attempt" = 1 ] || fail "--live-pace $pace: exit $rc"
+done
+elapsed=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }')
+awk -v e="$elapsed" -v p="$pace" 'BEGIN { exit !(e >= 250 * p) }' ||
+    fail "--live-pace $pace: 250 steps in $elapsed s, under 250 x $pace s"
+[ "$(field complete "$work/paced/metrics.json")" = true ] || fail "the paced run is not complete"
+[ "$(field steps "$work/paced/metrics.json")" = 250 ] || fail "the paced run did not do 250 steps"
+for f in trajectory.tum landmarks.txt steps.csv config.ini map.png map.3Dscene; do
+    [ -s "$work/paced/$f" ] || fail "--live-pace: no $f"
+done
+echo "live view: Ctrl-C ended the held final view (exit 0); --live-pace $pace: 250 steps in" \
+    "$elapsed s (>= $(awk -v p="$pace" 'BEGIN { print 250 * p }') s), outputs written"

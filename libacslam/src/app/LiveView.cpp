@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -75,6 +76,8 @@ struct LiveView::Impl
     bool cameraSet = false;
     Clock::time_point lastEnd{};  //!< when the last redraw ended
     double lastCost = 0;          //!< what it cost [s]
+    /** When the last step's onStep() returned (options.pace); unset before the first step. */
+    std::optional<Clock::time_point> lastStep;
 
     std::mutex slotMutex;
     mrpt::opengl::COpenGLScene::Ptr pending;  //!< built, not yet swapped in (slotMutex)
@@ -221,6 +224,25 @@ struct LiveView::Impl
         window->captureImagesStop();
     }
 
+    /** Waits until options.pace has passed since the last step (since `entered` for the first
+     * step), handling the keys; a pause, the window's closing or an interrupt ends the wait. */
+    void keepPace(Clock::time_point entered)
+    {
+        if (options.pace > 0)
+        {
+            const Clock::time_point until =
+                lastStep.value_or(entered) + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(options.pace));
+            while (Clock::now() < until && !paused && open() && !interruptRequested())
+            {
+                const Clock::duration left = until - Clock::now();
+                std::this_thread::sleep_for(std::min<Clock::duration>(kPoll, left));
+                handleKeys();
+            }
+        }
+        lastStep = Clock::now();
+    }
+
     std::string help() const
     {
         return std::string(paused ? "PAUSED - space: resume" : "space: pause") +
@@ -284,6 +306,7 @@ StepViewer LiveView::viewer()
 
 bool LiveView::onStep(const StepView& v)
 {
+    const auto entered = Clock::now();
     if (!m->open()) return false;
     m->handleKeys();
     // Due every `every` steps, and at the first and last; skipped while the window has not
@@ -294,6 +317,7 @@ bool LiveView::onStep(const StepView& v)
     const bool soon =
         Clock::now() - m->lastEnd < std::chrono::duration<double>(kDrawShare * m->lastCost);
     if (always || (due && !soon && !m->isPosted())) m->showStep(v);
+    m->keepPace(entered);
     const bool wasPaused = m->paused;
     while (m->paused && m->open() && !interruptRequested())
     {
@@ -314,8 +338,11 @@ void LiveView::showResult(const SlamResult& r)
                   r.landmarks.size());
     const bool wait = m->options.holdSeconds < 0;
     m->paused = false;
+    // SIGINT / SIGTERM end the wait as a key does: ours again, should a GUI library have taken
+    // them since the run began (a signal ignored from the start stays ignored).
+    installInterruptHandlers();
     m->show(mapFigureOf(r, m->inputs, m->title), status,
-            wait ? "press a key here, or close the window, to exit" : "");
+            wait ? "press a key here, close the window, or Ctrl-C in the terminal, to exit" : "");
     m->showLastFrame();
     if (interruptRequested()) return;
     m->window->clearKeyHitFlag();

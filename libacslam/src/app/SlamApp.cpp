@@ -167,6 +167,17 @@ size_t parseCount(const std::string& option, const std::string& text)
         parseInteger(option, text, 1, std::numeric_limits<long long>::max(), "positive integer"));
 }
 
+/** A duration given as `text` to `option`: a finite number of seconds >= 0, else
+ * "OPTION TEXT: not a number of seconds >= 0". */
+double parseSeconds(const std::string& option, const std::string& text)
+{
+    char* end = nullptr;
+    const double s = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(s >= 0) || !std::isfinite(s))
+        throw std::invalid_argument(option + " " + text + ": not a number of seconds >= 0");
+    return s;
+}
+
 /** ACSLAM_LIVE_HOLD_S: how long [s] the live view shows the finished run instead of waiting for
  * a key (scripts, the tests); unset: wait. */
 double liveHoldSeconds()
@@ -260,6 +271,11 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         "with --live, redraw every N steps (default 1; a redraw the window cannot take yet is "
         "skipped: drawing never holds the run up)",
         false, "", "N", cmd);
+    TCLAP::ValueArg<std::string> livePace(
+        "", "live-pace",
+        "with --live, each step takes at least this long, wall clock (e.g. 0.05, to follow a "
+        "short run step by step; default 0: full speed)",
+        false, "", "SECONDS", cmd);
     std::string help;
     if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
 
@@ -306,6 +322,7 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     std::optional<LiveViewOptions> liveOptions;
     if (liveEvery.isSet() && !live.isSet())
         throw std::invalid_argument("--live-every: needs --live");
+    if (livePace.isSet() && !live.isSet()) throw std::invalid_argument("--live-pace: needs --live");
     if (live.isSet())
     {
         if (cfg.run.method != Method::FastSLAM)
@@ -314,6 +331,7 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
                 cfg.methodName() + ", which reports no state while it runs");
         LiveViewOptions lo;
         if (liveEvery.isSet()) lo.every = parseCount("--live-every", liveEvery.getValue());
+        if (livePace.isSet()) lo.pace = parseSeconds("--live-pace", livePace.getValue());
         lo.holdSeconds = liveHoldSeconds();
         LiveView::requireDisplay();  // before anything runs
         liveOptions = lo;
@@ -343,7 +361,8 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
         if (view && !closed && !interruptRequested())
         {
             if (liveOptions->holdSeconds < 0)
-                std::cerr << "live view: press a key in its window, or close it, to exit\n";
+                std::cerr << "live view: press a key in its window, close it, or Ctrl-C here, to "
+                             "exit\n";
             view->showResult(r);
         }
         view.reset();
@@ -680,7 +699,7 @@ std::string SlamApp::usage()
            "                 [--ground-truth-landmarks FILE]\n"
            "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
            "                 [--seed N] [--set 'Section.key value']...\n"
-           "                 [--live [--live-every N]]\n"
+           "                 [--live [--live-every N] [--live-pace SECONDS]]\n"
            "                 --out DIR\n"
            "      Replays a rawlog (without --ini: the defaults, ACSLAM, the rawlog's sensor\n"
            "      and motion models); writes trajectory.tum, landmarks.txt, steps.csv,\n"

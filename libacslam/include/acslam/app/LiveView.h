@@ -29,6 +29,10 @@ struct LiveViewOptions
     /** After the run, showResult() waits for a key in the window or its closing (< 0), or shows
      * the finished run this long [s] (>= 0; ACSLAM_LIVE_HOLD_S in acslam-cli, for scripts). */
     double holdSeconds = -1;
+    /** Wall-clock time each step takes at least [s] (>= 0; `run --live-pace`): onStep()
+     * returns no sooner than this after the previous step's onStep() returned, so that a person
+     * can follow a short run step by step. 0: full speed. */
+    double pace = 0;
     unsigned width = 1000;  //!< window width [px]
     unsigned height = 750;  //!< window height [px]
 };
@@ -48,9 +52,9 @@ public:
     LiveView& operator=(const LiveView&) = delete;
 
     /** One step of the run: redraws when due (mapFigureOf(view, ...) through mapScene(); see
-     * LiveViewOptions::every), handles the keys, and while paused waits ("PAUSED" shown).
-     * Returns false, stopping the run, once the window is closed, or if an interrupt (SIGINT,
-     * SIGTERM) arrives while paused. */
+     * LiveViewOptions::every), handles the keys, keeps LiveViewOptions::pace, and while paused
+     * waits ("PAUSED" shown). Returns false, stopping the run, once the window is closed, or if
+     * an interrupt (SIGINT, SIGTERM) arrives while paused. */
     bool onStep(const StepView& view);
 
     /** onStep() as a runSlam() StepViewer (this view must outlive the run). */
@@ -58,7 +62,7 @@ public:
 
     /** Draws the finished (or stopped) run as map.png draws it (mapFigureOf(result, ...)), then
      * waits as LiveViewOptions::holdSeconds says, unless the window is closed or an interrupt
-     * was requested. */
+     * (SIGINT, SIGTERM) was requested; one arriving while it waits ends the wait. */
     void showResult(const SlamResult& result);
 
     /** True once the user closed the window. */
