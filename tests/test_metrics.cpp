@@ -228,6 +228,47 @@ TEST_CASE("matchLandmarksFitted: a displaced map matches whole, its duplicates s
     CHECK(std::abs(back.phi) < 1e-12);
 }
 
+TEST_CASE("matchLandmarksFitted: a map turned far and shifted by many gates is found whole",
+          "[metrics]")
+{
+    // 60 landmarks scattered irregularly over 80 m x 60 m (a low-discrepancy sequence).
+    std::vector<Vector2> truth;
+    for (int i = 0; i < 60; i++)
+        truth.emplace_back(80.0 * std::fmod(0.5 + i * 0.6180339887, 1.0),
+                           60.0 * std::fmod(0.25 + i * 0.4142135624, 1.0));
+    const double gate = 1.0;  // [m]
+    for (const double turn_deg : {30.0, 75.0, -90.0, 170.0})
+    {
+        INFO("turned by " << turn_deg << " deg");
+        // Turned about the origin and shifted by 7 gates; small errors, three spurious estimates.
+        const TPose2D wrong{7.0, -4.0, turn_deg * M_PI / 180};
+        std::vector<Vector2> est;
+        for (size_t i = 0; i < truth.size(); i++)
+        {
+            const Vector2 noise(0.05 * std::sin(3.0 * i), 0.05 * std::cos(5.0 * i));  // [m]
+            const TPose2D p =
+                compose(wrong, TPose2D{truth[i].x() + noise.x(), truth[i].y() + noise.y(), 0});
+            est.emplace_back(p.x, p.y);
+        }
+        est.emplace_back(200, 200);
+        est.emplace_back(-50, 10);
+        est.emplace_back(est[3] + Vector2(0, 0.6));
+        const FittedLandmarkMatching f = matchLandmarksFitted(est, truth, gate);
+        CHECK(f.matching.pairs.size() == 60);
+        CHECK(f.matching.spurious == 3);
+        CHECK(f.matching.rmse_m < 0.1);
+        for (const auto& [e, t] : f.matching.pairs) CHECK(e == t);
+        const TPose2D back = compose(f.fit, wrong);  // the fit undoes the displacement
+        CHECK(std::hypot(back.x, back.y) < 0.1);
+        CHECK(std::abs(back.phi) < 0.01);
+        // Deterministic: the same fit again.
+        const FittedLandmarkMatching again = matchLandmarksFitted(est, truth, gate);
+        CHECK(again.fit.x == f.fit.x);
+        CHECK(again.fit.phi == f.fit.phi);
+        CHECK(again.matching.pairs == f.matching.pairs);
+    }
+}
+
 TEST_CASE("NEES of known Gaussian cases, wrapped heading, non-PD covariance", "[metrics]")
 {
     const Matrix3 P = Vector3(4, 1, 1).asDiagonal();

@@ -167,7 +167,44 @@ TEST_CASE("acslam-cli run writes every output", "[cli]")
     CHECK(rows == 250);
     CHECK(std::count(std::istreambuf_iterator<char>(std::ifstream(dir + "/out/steps.csv").rdbuf()),
                      {}, '\n') == 251);
-    CHECK(contains(slurp(dir + "/out/landmarks.txt"), "% x y cov_xx cov_xy cov_yy"));
+    CHECK(contains(slurp(dir + "/out/landmarks.txt"),
+                   "% x y cov_xx cov_xy cov_yy observations seen"));
+}
+
+TEST_CASE("landmarks.txt: each landmark's observation count and the last step it was seen", "[cli]")
+{
+    requireDemoDataset();
+    const SlamConfig c = demoConfig(Algorithm::ACSLAM, 2);
+    const SlamResult r = runSlam(c);
+    const std::string dir = tempDir("landmarks_txt");
+    writeRunOutputs(r, dir);
+    std::ifstream f(dir + "/landmarks.txt");
+    std::string line;
+    size_t k = 0, repeated = 0;
+    while (std::getline(f, line))
+    {
+        if (line.empty() || line[0] == '%') continue;
+        INFO("landmarks.txt row " << k << ": " << line);
+        REQUIRE(k < r.landmarks.size());
+        std::istringstream row(line);
+        double v[5];
+        uint32_t observations = 0, seen = 0;
+        for (double& x : v) row >> x;
+        row >> observations >> seen;
+        REQUIRE(row);
+        std::string rest;
+        CHECK_FALSE(row >> rest);  // nothing after them
+        CHECK(v[0] == Approx(r.landmarks[k].mean[0]));
+        CHECK(observations == r.landmarks[k].observations);
+        CHECK(seen == r.landmarks[k].seen);
+        CHECK(observations >= 1);
+        CHECK(seen >= r.landmarks[k].born);
+        CHECK(seen < r.steps.size());
+        repeated += observations > 1;
+        k++;
+    }
+    CHECK(k == r.landmarks.size());
+    CHECK(repeated > k / 2);  // kf-slam_demo sees most landmarks many times
 }
 
 TEST_CASE("acslam-cli run --set overrides INI keys, and a malformed one is an error", "[cli]")

@@ -220,10 +220,145 @@ double mahalanobis2(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<do
 }
 }  // namespace
 
-FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimated,
-                                            const std::vector<Vector2>& truth, double gate_m)
+namespace
+{
+constexpr int kRotations = 360;         //!< rotations tried for the starts: every 1 deg
+constexpr size_t kMaxCells = 1 << 20;   //!< translation vote cells at most
+constexpr size_t kPairBudget = 400000;  //!< (estimate, truth) pairs voting per rotation
+constexpr size_t kStarts = 8;           //!< starts besides the identity
+constexpr int kApart = 3;               //!< rotation steps between two starts, at least
+
+/** Starting transforms for the fit (a Hough transform over SE(2)): for each of kRotations
+ * rotations, the translation most (estimate, truth) pairs agree on, voted in cells of the gate
+ * (best 2 x 2 cells, then the mean of their votes); the kStarts rotations with most votes,
+ * kApart rotation steps apart at least. Estimates are thinned (every k-th) to at most
+ * kPairBudget pairs. Deterministic. */
+std::vector<TPose2D> startingFits(const std::vector<Vector2>& estimated,
+                                  const std::vector<Vector2>& truth, double gate_m)
+{
+    std::vector<Vector2> es, ts;
+    for (const Vector2& t : truth)
+        if (finite(t)) ts.push_back(t);
+    size_t finiteEstimates = 0;
+    for (const Vector2& e : estimated) finiteEstimates += finite(e);
+    if (ts.size() < 2 || finiteEstimates < 2) return {};
+    const size_t stride = (finiteEstimates * ts.size()) / kPairBudget + 1;
+    for (size_t i = 0, k = 0; i < estimated.size(); i++)
+        if (finite(estimated[i]) && k++ % stride == 0) es.push_back(estimated[i]);
+    double tMinX = ts[0].x(), tMaxX = tMinX, tMinY = ts[0].y(), tMaxY = tMinY;
+    for (const Vector2& t : ts)
+    {
+        tMinX = std::min(tMinX, t.x()), tMaxX = std::max(tMaxX, t.x());
+        tMinY = std::min(tMinY, t.y()), tMaxY = std::max(tMaxY, t.y());
+    }
+    /** The votes of one rotation: the translation truth - R estimate of every pair, in cells
+     * of `cell` from (minX, minY); cell (ix, iy) of a pair is (tx[j] + ex[i], ty[j] + ey[i]). */
+    struct Votes
+    {
+        double phi = 0, cell = 0, minX = 0, minY = 0;
+        size_t nx = 0, ny = 0;
+        std::vector<double> ex, ey, tx, ty;  //!< in cells, each >= 0
+    };
+    const auto votesOf = [&](double phi, Votes& v)
+    {
+        const double c = std::cos(phi), s = std::sin(phi);
+        double eMinX = 0, eMaxX = 0, eMinY = 0, eMaxY = 0;
+        std::vector<Vector2> rotated(es.size());
+        for (size_t i = 0; i < es.size(); i++)
+        {
+            rotated[i] = {c * es[i].x() - s * es[i].y(), s * es[i].x() + c * es[i].y()};
+            eMinX = i ? std::min(eMinX, rotated[i].x()) : rotated[i].x();
+            eMaxX = i ? std::max(eMaxX, rotated[i].x()) : rotated[i].x();
+            eMinY = i ? std::min(eMinY, rotated[i].y()) : rotated[i].y();
+            eMaxY = i ? std::max(eMaxY, rotated[i].y()) : rotated[i].y();
+        }
+        // The translations lie in [minX, minX + w] x [minY, minY + h].
+        v.phi = phi;
+        v.minX = tMinX - eMaxX, v.minY = tMinY - eMaxY;
+        const double w = tMaxX - eMinX - v.minX, h = tMaxY - eMinY - v.minY;
+        v.cell = std::max(gate_m, std::sqrt(w * h / kMaxCells));
+        if (!std::isfinite(v.cell) || w / v.cell > 4.0 * kMaxCells || h / v.cell > 4.0 * kMaxCells)
+            return false;  // degenerate extent
+        v.nx = static_cast<size_t>(w / v.cell) + 2, v.ny = static_cast<size_t>(h / v.cell) + 2;
+        if (v.nx * v.ny > 4 * kMaxCells) return false;
+        v.ex.resize(es.size()), v.ey.resize(es.size()), v.tx.resize(ts.size()),
+            v.ty.resize(ts.size());
+        for (size_t i = 0; i < es.size(); i++)
+            v.ex[i] = (eMaxX - rotated[i].x()) / v.cell,
+            v.ey[i] = (eMaxY - rotated[i].y()) / v.cell;
+        for (size_t j = 0; j < ts.size(); j++)
+            v.tx[j] = (ts[j].x() - tMinX) / v.cell, v.ty[j] = (ts[j].y() - tMinY) / v.cell;
+        return true;
+    };
+    struct Peak
+    {
+        size_t votes = 0, ix = 0, iy = 0;
+    };
+    std::vector<Peak> peaks(kRotations);
+    std::vector<uint32_t> grid;
+    Votes v;
+    for (int r = 0; r < kRotations; r++)
+    {
+        if (!votesOf(2 * M_PI * r / kRotations, v)) continue;
+        grid.assign(v.nx * v.ny, 0);
+        for (size_t i = 0; i < v.ex.size(); i++)
+        {
+            const double ex = v.ex[i], ey = v.ey[i];
+            for (size_t j = 0; j < v.tx.size(); j++)
+                grid[static_cast<size_t>(v.ty[j] + ey) * v.nx +
+                     static_cast<size_t>(v.tx[j] + ex)]++;
+        }
+        Peak& best = peaks[r];
+        for (size_t iy = 0; iy + 1 < v.ny; iy++)
+            for (size_t ix = 0; ix + 1 < v.nx; ix++)
+            {
+                const size_t k = iy * v.nx + ix;
+                const size_t sum = grid[k] + grid[k + 1] + grid[k + v.nx] + grid[k + v.nx + 1];
+                if (sum > best.votes) best = {sum, ix, iy};
+            }
+    }
+    std::vector<int> order(kRotations);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return peaks[a].votes > peaks[b].votes; });
+    std::vector<TPose2D> starts;
+    std::vector<int> chosen;
+    for (int r : order)
+    {
+        if (chosen.size() == kStarts || peaks[r].votes < 2) break;
+        const bool near = std::any_of(chosen.begin(), chosen.end(),
+                                      [&](int c)
+                                      {
+                                          const int d = std::abs(c - r);
+                                          return std::min(d, kRotations - d) < kApart;
+                                      });
+        if (near || !votesOf(2 * M_PI * r / kRotations, v)) continue;
+        chosen.push_back(r);
+        // The mean translation of the votes in the peak's 2 x 2 cells.
+        Vector2 sum = Vector2::Zero();
+        size_t n = 0;
+        for (size_t i = 0; i < v.ex.size(); i++)
+            for (size_t j = 0; j < v.tx.size(); j++)
+            {
+                const double cx = v.tx[j] + v.ex[i], cy = v.ty[j] + v.ey[i];
+                if (static_cast<size_t>(cx) - peaks[r].ix <= 1 &&
+                    static_cast<size_t>(cy) - peaks[r].iy <= 1)
+                    sum += Vector2(cx, cy), n++;
+            }
+        starts.push_back(TPose2D{v.minX + v.cell * sum.x() / n, v.minY + v.cell * sum.y() / n,
+                                 wrapAngle(v.phi)});
+    }
+    return starts;
+}
+
+/** The fit from `start`: alternating matching (at gates of `scales` x gate_m, coarse to fine)
+ * and a least-squares fit of the pairs until they stop changing (at most 50 rounds a scale). */
+FittedLandmarkMatching refineFit(const std::vector<Vector2>& estimated,
+                                 const std::vector<Vector2>& truth, double gate_m,
+                                 const TPose2D& start, const std::vector<double>& scales)
 {
     FittedLandmarkMatching out;
+    out.fit = start;
     std::vector<Vector2> moved = estimated;
     const auto move = [&](const TPose2D& fit)
     {
@@ -233,8 +368,8 @@ FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimate
             moved[i] = {p.x, p.y};
         }
     };
-    // Coarse to fine, so that a map displaced by more than the gate is still found.
-    for (const double scale : {4.0, 2.0, 1.0})
+    if (start.x != 0 || start.y != 0 || start.phi != 0) move(start);
+    for (const double scale : scales)
     {
         out.matching = matchLandmarks(moved, truth, scale * gate_m);
         for (int round = 0; round < 50 && out.matching.pairs.size() >= 2; round++)
@@ -251,6 +386,26 @@ FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimate
         }
     }
     return out;
+}
+}  // namespace
+
+FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimated,
+                                            const std::vector<Vector2>& truth, double gate_m)
+{
+    // Coarse to fine from the identity, so that a map displaced by more than the gate is still
+    // found; from a voted start (already within about a gate), also at the gate alone.
+    const std::vector<double> coarseToFine{4.0, 2.0, 1.0}, fine{1.0};
+    FittedLandmarkMatching best =
+        refineFit(estimated, truth, gate_m, TPose2D{0, 0, 0}, coarseToFine);
+    for (const TPose2D& start : startingFits(estimated, truth, gate_m))
+        for (const auto* scales : {&coarseToFine, &fine})
+        {
+            FittedLandmarkMatching f = refineFit(estimated, truth, gate_m, start, *scales);
+            const size_t n = f.matching.pairs.size(), bestN = best.matching.pairs.size();
+            if (n > bestN || (n == bestN && n > 0 && f.matching.rmse_m < best.matching.rmse_m))
+                best = std::move(f);
+        }
+    return best;
 }
 
 double poseNees(const TPose2D& estimate, const TPose2D& truth, const Matrix3& P)

@@ -138,12 +138,20 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
     }
     {
         auto f = open("landmarks.txt");
-        f << "% x y cov_xx cov_xy cov_yy   (best particle's map, [m] and [m^2])\n";
+        f << "% x y cov_xx cov_xy cov_yy observations seen   (best particle's map, [m] and "
+             "[m^2]; observations: measurements that created or updated it; seen: the last step "
+             "it was associated in, as steps.csv counts; -1 -1: not counted, MRPT_EKF)\n";
+        // MRPT's EKF-SLAM reports no counts.
+        const bool counted = r.config.run.method == Method::FastSLAM;
         for (const auto& lm : r.landmarks)
         {
-            std::snprintf(buf, sizeof(buf), "%.9f %.9f %.9g %.9g %.9g\n", lm.mean[0], lm.mean[1],
+            std::snprintf(buf, sizeof(buf), "%.9f %.9f %.9g %.9g %.9g", lm.mean[0], lm.mean[1],
                           lm.cov(0, 0), lm.cov(0, 1), lm.cov(1, 1));
             f << buf;
+            if (counted)
+                f << ' ' << lm.observations << ' ' << lm.seen << '\n';
+            else
+                f << " -1 -1\n";
         }
     }
     {

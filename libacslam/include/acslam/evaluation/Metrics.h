@@ -48,10 +48,17 @@ struct FittedLandmarkMatching
 
 /** The estimated map's shape against the truth: the estimates moved by the rigid transform
  * that fits them onto the true landmarks, then matched as matchLandmarks() does. The transform
- * is found by alternating matching and a least-squares fit of the matched pairs (starting from
- * the identity), until the pairs stop changing (at most 50 rounds); fewer than 2 pairs: no
- * fit. A map that is rigidly displaced (from an error of the path it was built from) matches
- * as well as one in place; one with duplicated or distorted parts does not.
+ * is found by alternating matching and a least-squares fit of the matched pairs until the pairs
+ * stop changing (at most 50 rounds); fewer than 2 pairs: no fit. As that stops in a local
+ * optimum, it runs from several starts and keeps the fit that matches most landmarks, then the
+ * one of lowest RMSE (the earlier on a tie): the identity, coarse to fine (gates of 4, 2 and 1 x
+ * gate_m), and up to 8 alignments hypothesised by a Hough vote (for each rotation in 1 deg
+ * steps, the translation most estimate-truth pairs agree on, in cells of gate_m; the rotations
+ * of most votes, 3 deg apart at least), each coarse to fine and at gate_m alone. Deterministic.
+ * A map that is rigidly displaced (from an error of the path it was built from), whatever the
+ * angle, matches as well as one in place; one with duplicated or distorted parts does not.
+ * Cost: the vote is O(360 x estimates x truths), estimates thinned to 400,000 pairs (Victoria
+ * Park's 960 x 151: about 0.3 s).
  * \throws std::invalid_argument unless gate_m is finite and > 0. */
 FittedLandmarkMatching matchLandmarksFitted(const std::vector<Vector2>& estimated,
                                             const std::vector<Vector2>& truth, double gate_m);
