@@ -9,6 +9,7 @@
 #include <acslam/evaluation/MrptBaselines.h>
 #include <acslam/evaluation/SlamRun.h>
 #include <acslam/filter/FastSlamPdf.h>
+#include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/random/RandomGenerators.h>
 
@@ -376,6 +377,32 @@ TEST_CASE("MRPT grid-map RBPF-SLAM with laser beats odometry in a small room", "
     for (size_t k = 0; k < run.path.size(); k++)
         same &= run.path[k].x == again.path[k].x && run.path[k].phi == again.path[k].phi;
     CHECK(same);
+}
+
+TEST_CASE("MRPT grid-map RBPF-SLAM on the paper world's laser log: RMSE within its seeds' bound",
+          "[baselines]")
+{
+    // The bound, from `acslam-cli run --ini ini/paper-world.ini --algorithm MRPT_RBPF --seed S`
+    // for S = 1..10 (commit 5271cec; position_rmse_m of metrics.json): 5.017, 4.914, 4.689,
+    // 4.325, 4.884, 4.475, 4.017, 5.082, 4.389, 4.435 m; the worst, 5.08 m, plus 25 % for
+    // another platform's normal draws. The grid-map RBPF is worse than dead reckoning on this
+    // log (odometry 3.197 m; without the scans, 20 particles sampling the odometry give 2.07 to
+    // 3.99 m on seeds 1..3), so a bound cannot tell it from odometry: used_laser (the note) does.
+    // Broken filters it catches: no particles (an error), scans withheld from MRPT's optimal
+    // proposal (the estimate stays at the start: 33.0 m).
+    const double bound_m = 1.25 * 5.082;
+    const std::string src = ACSLAM_SOURCE_DIR;
+    SlamConfig c =
+        SlamConfig::fromIni(mrpt::config::CConfigFile(src + "/ini/paper-world.ini"), src + "/ini");
+    c.run.method = Method::MRPT_RBPF;
+    c.run.random_seed = 1;
+    const SlamResult r = runSlam(c);
+    INFO("RBPF RMSE " << r.position_rmse_m << " m, odometry " << r.odometry_position_rmse_m
+                      << " m, filter CPU " << r.filter_cpu_s << " s");
+    REQUIRE(r.complete);
+    REQUIRE(r.steps.size() == 101);
+    CHECK(r.note.empty());  // the laser was used
+    CHECK(r.position_rmse_m < bound_m);
 }
 
 TEST_CASE("MRPT RBPF-SLAM without laser reports used_laser = false and follows odometry",
