@@ -91,16 +91,27 @@ export DISPLAY=:$(head -1 "$work/display")
 
 # The window (1000 x 750 at the top left, no window manager) grabbed once the outputs are
 # written, while the last frame is held on screen; retried until the last frame is drawn.
-ACSLAM_LIVE_HOLD_S=60 "$cli" run --rawlog "$rawlog" --ground-truth "$gt" \
-    --ground-truth-landmarks "$gtl" --out "$work/run" --live --live-every 5 \
-    >"$work/out.txt" 2>"$work/err.txt" &
-pid=$!
-for _ in $(seq 1 1200); do
+# On a loaded machine MRPT has once failed to open the window (ctest -j2 beside other builds:
+# "MRPT could not open its 3D window"): the run's output is then printed and the run tried
+# once more.
+for attempt in 1 2; do
+    rm -rf "$work/run"
+    ACSLAM_LIVE_HOLD_S=60 "$cli" run --rawlog "$rawlog" --ground-truth "$gt" \
+        --ground-truth-landmarks "$gtl" --out "$work/run" --live --live-every 5 \
+        >"$work/out.txt" 2>"$work/err.txt" &
+    pid=$!
+    for _ in $(seq 1 1200); do
+        grep -q "^outputs in" "$work/out.txt" && break
+        kill -0 "$pid" 2>/dev/null || break
+        sleep 0.1
+    done
     grep -q "^outputs in" "$work/out.txt" && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.1
+    kill "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    echo "attempt $attempt: the live run did not finish; it printed:"
+    cat "$work/out.txt" "$work/err.txt"
+    [ "$attempt" = 1 ] || fail "the live run did not finish"
 done
-grep -q "^outputs in" "$work/out.txt" || { cat "$work/err.txt"; fail "the live run did not finish"; }
 checks=(0,0,1000,750 true_path=235,40,150:100 estimated_landmarks=220,20,20:300
         particles=20,160,40:5 sensor_rays=110,160,240:200 grid=200,200,200:5000
         background=255,255,255:300000)
