@@ -9,6 +9,7 @@
 #include <acslam/evaluation/MrptBaselines.h>
 #include <acslam/evaluation/SlamRun.h>
 #include <acslam/filter/FastSlamPdf.h>
+#include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/random/RandomGenerators.h>
 
@@ -228,6 +229,47 @@ TEST_CASE("matchLandmarksFitted: a displaced map matches whole, its duplicates s
     CHECK(std::abs(back.phi) < 1e-12);
 }
 
+TEST_CASE("matchLandmarksFitted: a map turned far and shifted by many gates is found whole",
+          "[metrics]")
+{
+    // 60 landmarks scattered irregularly over 80 m x 60 m (a low-discrepancy sequence).
+    std::vector<Vector2> truth;
+    for (int i = 0; i < 60; i++)
+        truth.emplace_back(80.0 * std::fmod(0.5 + i * 0.6180339887, 1.0),
+                           60.0 * std::fmod(0.25 + i * 0.4142135624, 1.0));
+    const double gate = 1.0;  // [m]
+    for (const double turn_deg : {30.0, 75.0, -90.0, 170.0})
+    {
+        INFO("turned by " << turn_deg << " deg");
+        // Turned about the origin and shifted by 7 gates; small errors, three spurious estimates.
+        const TPose2D wrong{7.0, -4.0, turn_deg * M_PI / 180};
+        std::vector<Vector2> est;
+        for (size_t i = 0; i < truth.size(); i++)
+        {
+            const Vector2 noise(0.05 * std::sin(3.0 * i), 0.05 * std::cos(5.0 * i));  // [m]
+            const TPose2D p =
+                compose(wrong, TPose2D{truth[i].x() + noise.x(), truth[i].y() + noise.y(), 0});
+            est.emplace_back(p.x, p.y);
+        }
+        est.emplace_back(200, 200);
+        est.emplace_back(-50, 10);
+        est.emplace_back(est[3] + Vector2(0, 0.6));
+        const FittedLandmarkMatching f = matchLandmarksFitted(est, truth, gate);
+        CHECK(f.matching.pairs.size() == 60);
+        CHECK(f.matching.spurious == 3);
+        CHECK(f.matching.rmse_m < 0.1);
+        for (const auto& [e, t] : f.matching.pairs) CHECK(e == t);
+        const TPose2D back = compose(f.fit, wrong);  // the fit undoes the displacement
+        CHECK(std::hypot(back.x, back.y) < 0.1);
+        CHECK(std::abs(back.phi) < 0.01);
+        // Deterministic: the same fit again.
+        const FittedLandmarkMatching again = matchLandmarksFitted(est, truth, gate);
+        CHECK(again.fit.x == f.fit.x);
+        CHECK(again.fit.phi == f.fit.phi);
+        CHECK(again.matching.pairs == f.matching.pairs);
+    }
+}
+
 TEST_CASE("NEES of known Gaussian cases, wrapped heading, non-PD covariance", "[metrics]")
 {
     const Matrix3 P = Vector3(4, 1, 1).asDiagonal();
@@ -335,6 +377,32 @@ TEST_CASE("MRPT grid-map RBPF-SLAM with laser beats odometry in a small room", "
     for (size_t k = 0; k < run.path.size(); k++)
         same &= run.path[k].x == again.path[k].x && run.path[k].phi == again.path[k].phi;
     CHECK(same);
+}
+
+TEST_CASE("MRPT grid-map RBPF-SLAM on the paper world's laser log: RMSE within its seeds' bound",
+          "[baselines]")
+{
+    // The bound, from `acslam-cli run --ini ini/paper-world.ini --algorithm MRPT_RBPF --seed S`
+    // for S = 1..10 (commit 5271cec; position_rmse_m of metrics.json): 5.017, 4.914, 4.689,
+    // 4.325, 4.884, 4.475, 4.017, 5.082, 4.389, 4.435 m; the worst, 5.08 m, plus 25 % for
+    // another platform's normal draws. The grid-map RBPF is worse than dead reckoning on this
+    // log (odometry 3.197 m; without the scans, 20 particles sampling the odometry give 2.07 to
+    // 3.99 m on seeds 1..3), so a bound cannot tell it from odometry: used_laser (the note) does.
+    // Broken filters it catches: no particles (an error), scans withheld from MRPT's optimal
+    // proposal (the estimate stays at the start: 33.0 m).
+    const double bound_m = 1.25 * 5.082;
+    const std::string src = ACSLAM_SOURCE_DIR;
+    SlamConfig c =
+        SlamConfig::fromIni(mrpt::config::CConfigFile(src + "/ini/paper-world.ini"), src + "/ini");
+    c.run.method = Method::MRPT_RBPF;
+    c.run.random_seed = 1;
+    const SlamResult r = runSlam(c);
+    INFO("RBPF RMSE " << r.position_rmse_m << " m, odometry " << r.odometry_position_rmse_m
+                      << " m, filter CPU " << r.filter_cpu_s << " s");
+    REQUIRE(r.complete);
+    REQUIRE(r.steps.size() == 101);
+    CHECK(r.note.empty());  // the laser was used
+    CHECK(r.position_rmse_m < bound_m);
 }
 
 TEST_CASE("MRPT RBPF-SLAM without laser reports used_laser = false and follows odometry",
