@@ -37,20 +37,23 @@ if(ACSLAM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(mrpt-slam 2.5 REQUIRED)   # pulls bayes, obs, maps, poses, random, config
-find_package(mrpt-opengl 2.5 REQUIRED)  # RunMap.h: the .3Dscene of a run
-find_package(mrpt-gui 2.5 REQUIRED)     # LiveView.cpp: the window of run --live
-find_package(X11 REQUIRED)              # LiveView.cpp: is there a display (XOpenDisplay)
-find_package(mrpt-tclap 2.5 REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# By the layer that needs them (libacslam/CMakeLists.txt; cmake/acslamConfig.cmake.in).
+find_package(mrpt-obs 2.5 REQUIRED)     # filter: pulls bayes, poses, math, random, config
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # filter
+find_package(mrpt-opengl 2.5 REQUIRED)  # evaluation: RunMap.h, the .3Dscene of a run
+find_package(mrpt-slam 2.5 REQUIRED)    # evaluation: MRPT's baselines (pulls maps)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # evaluation/Figures*.cpp only
+find_package(mrpt-gui 2.5 REQUIRED)     # app: LiveView.cpp, the window of run --live
+find_package(X11 REQUIRED)              # app: LiveView.cpp, is there a display (XOpenDisplay)
+find_package(mrpt-tclap 2.5 REQUIRED)   # app: SlamApp.cpp, the CLI's parser
 
+set(ACSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)
 add_subdirectory(libacslam)
 
-# find_package(acslam) for others: acslamConfig.cmake (finds the dependencies, then the
-# exported targets of libacslam/CMakeLists.txt) and its version file (0.x: same minor).
+# find_package(acslam [COMPONENTS ...]) for others: acslamConfig.cmake (finds each wanted
+# layer's dependencies, then its exported targets: libacslam/CMakeLists.txt) and its version
+# file (0.x: same minor).
 include(CMakePackageConfigHelpers)
-set(ACSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)
 configure_package_config_file(cmake/acslamConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/acslamConfig.cmake INSTALL_DESTINATION ${ACSLAM_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/acslamConfigVersion.cmake

@@ -1,7 +1,32 @@
-# Sources by layer, lowest first: a layer includes only itself and the layers listed before
-# it, and src/detail/ (docs/usage.md#layout; the CTest `layering` checks it: tests/layering.sh).
-add_library(acslam
-  # filter/: the particle filter and its parts
+# One static library per layer, lowest first: a layer includes only itself and the layers listed
+# before it, and src/detail/ (docs/usage.md#layout; the CTest `layering` checks the folders), and
+# it links only the layer below it, so the linker holds the layers too. Each layer is installed
+# as its own component of find_package(acslam COMPONENTS ...) (cmake/acslamConfig.cmake.in),
+# with only its own dependencies; acslam::acslam is all four.
+
+# acslam_layer(LAYER SOURCES...): the static library acslam_LAYER, acslam::LAYER in-tree and
+# when installed (export set acslam-LAYER-targets), public headers include/acslam/LAYER/ and
+# its umbrella include/acslam/LAYER.h.
+function(acslam_layer layer)
+  set(t acslam_${layer})
+  add_library(${t} ${ARGN})
+  add_library(acslam::${layer} ALIAS ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${layer})
+  target_compile_features(${t} PUBLIC cxx_std_17)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Private headers, by the layer they serve: "detail/ini.h" (every layer), "data/detail/...".
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  install(TARGETS ${t} EXPORT acslam-${layer}-targets)
+  install(EXPORT acslam-${layer}-targets NAMESPACE acslam:: DESTINATION ${ACSLAM_CMAKE_DIR})
+endfunction()
+
+# filter/: the particle filter and its parts. Its headers use MRPT's bayes, obs, poses, math,
+# random, config and typemeta: mrpt::obs brings them all (it links poses, which links bayes,
+# which links math and config). Not mrpt-slam, not OpenCV, not a window.
+acslam_layer(filter
   src/filter/range_bearing.cpp
   src/filter/LandmarkEKF.cpp
   src/filter/SharedLandmarkMap.cpp
@@ -15,7 +40,12 @@ add_library(acslam
   src/filter/FastSlamPdf_TOptions.cpp
   src/filter/FastSlamPdf_map.cpp
   src/filter/FastSlamPdf_closure.cpp
-  # data/: rawlogs, datasets, ground truth, importers, the simulator, calibration
+)
+target_link_libraries(acslam_filter PUBLIC mrpt::obs Eigen3::Eigen)
+
+# data/: rawlogs, datasets, ground truth, importers, the simulator, calibration. MRPT's obs,
+# io, serialization and system, which filter's mrpt::obs already brings.
+acslam_layer(data
   src/data/RawlogReader.cpp
   src/data/Dataset.cpp
   src/data/GroundTruth.cpp
@@ -24,7 +54,11 @@ add_library(acslam
   src/data/Calibration.cpp
   src/data/Calibration_victoria_park.cpp
   src/data/Calibration_mrclam.cpp
-  # evaluation/: runs, metrics, MRPT's baselines, comparisons, figures
+)
+target_link_libraries(acslam_data PUBLIC acslam::filter)
+
+# evaluation/: runs, metrics, MRPT's baselines, comparisons, figures.
+acslam_layer(evaluation
   src/evaluation/Metrics.cpp
   src/evaluation/MrptBaselines.cpp
   src/evaluation/SlamRun.cpp
@@ -39,12 +73,27 @@ add_library(acslam
   src/evaluation/Figures_plot.cpp
   src/evaluation/RunMap.cpp
   src/evaluation/Interrupt.cpp
-  # app/: the CLI as a class, its progress line and live view
+)
+# RunMap.h hands out an mrpt::opengl::COpenGLScene (map.3Dscene).
+target_link_libraries(acslam_evaluation PUBLIC acslam::data mrpt::opengl)
+# MRPT's baselines (MrptBaselines.cpp: CRangeBearingKFSLAM2D, CMetricMapBuilderRBPF) and the
+# laser's grid (mrpt::maps, which mrpt::slam links) stay out of the public headers.
+target_link_libraries(acslam_evaluation PRIVATE mrpt::slam)
+# OpenCV draws the figures (evaluation/Figures*.cpp) and stays out of the public headers.
+target_link_libraries(acslam_evaluation PRIVATE ${OpenCV_LIBS})
+target_include_directories(acslam_evaluation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# app/: the CLI as a class, its progress line and live view. Its public headers need only
+# evaluation's: the CLI's parser (SlamApp.cpp) and the live view's window (LiveView.cpp) stay
+# out of them.
+acslam_layer(app
   src/app/SlamApp.cpp
   src/app/ProgressLine.cpp
   src/app/LiveView.cpp
 )
-add_library(acslam::acslam ALIAS acslam)
+target_link_libraries(acslam_app PUBLIC acslam::evaluation)
+target_link_libraries(acslam_app PRIVATE mrpt::tclap mrpt::gui X11::X11)
+
 # UBSan's alignment check misfires on mrpt::opengl objects: a non-virtual base (e.g.
 # CRenderizableShaderTriangles) sits at an offset that is not a multiple of the 32 bytes its
 # virtual base CRenderizable needs, which is legal, but GCC checks the base's full alignment.
@@ -52,19 +101,13 @@ if(ACSLAM_SANITIZE OR ACSLAM_FUZZ)
   set_source_files_properties(src/evaluation/RunMap.cpp src/app/LiveView.cpp
                               PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
 endif()
-target_compile_features(acslam PUBLIC cxx_std_17)
-target_compile_options(acslam PRIVATE -Wall -Wextra -Wpedantic)
-target_include_directories(acslam PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# Private headers, by the layer they serve: "detail/ini.h" (every layer), "data/detail/...".
-target_include_directories(acslam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(acslam PUBLIC mrpt::slam mrpt::opengl mrpt::tclap Eigen3::Eigen)
-# The live view's window (LiveView.cpp) stays out of the public headers too.
-target_link_libraries(acslam PRIVATE mrpt::gui X11::X11)
-# OpenCV draws the figures (evaluation/Figures*.cpp) and stays out of the public headers.
-target_link_libraries(acslam PRIVATE ${OpenCV_LIBS})
-target_include_directories(acslam SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-install(TARGETS acslam EXPORT acslamTargets)
+
+# acslam::acslam: everything (the CLI, the tests).
+add_library(acslam INTERFACE)
+add_library(acslam::acslam ALIAS acslam)
+target_link_libraries(acslam INTERFACE acslam::filter acslam::data acslam::evaluation
+                                       acslam::app)
+install(TARGETS acslam EXPORT acslam-targets)
+install(EXPORT acslam-targets NAMESPACE acslam:: DESTINATION ${ACSLAM_CMAKE_DIR})
+
 install(DIRECTORY include/acslam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT acslamTargets NAMESPACE acslam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)

@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
-# CTest: `cmake --install` of this build into a temporary prefix, then a project outside the
-# tree (tests/consumer) that calls find_package(acslam) is configured, built and run: it
-# replays MRPT's kf-slam demo through acslam::FastSlamPdf and mrpt::bayes::CParticleFilter.
+# CTest: `cmake --install` of this build into a temporary prefix, then two projects outside the
+# tree are configured, built and run, each replaying MRPT's kf-slam demo through
+# acslam::FastSlamPdf and mrpt::bayes::CParticleFilter:
+#  - tests/consumer: find_package(acslam), links acslam::acslam (everything);
+#  - tests/consumer/filter: find_package(acslam COMPONENTS filter), links acslam::filter alone
+#    and reads the rawlog with MRPT's CRawlog. Its CMake cache must show no search for
+#    mrpt-slam, mrpt-gui, mrpt-tclap, OpenCV or X11, and its program no direct (NEEDED) OpenCV,
+#    X11 or mrpt-gui library, and no mrpt-gui among all it loads (ldd). MRPT's own libmrpt-obs
+#    pulls OpenCV (through mrpt-img) and X11 (through mrpt-opengl's GL) in: printed, not failed.
 # First the installed headers are checked against libacslam/include (the same layer folders).
 # Usage: install_consumer.sh CMAKE BUILD_DIR SOURCE_DIR CXX_COMPILER SANITIZE(ON|OFF)
 set -euo pipefail
@@ -12,7 +18,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 "$cmake" --install "$build" --prefix "$work/prefix" >/dev/null
-for f in acslamConfig.cmake acslamConfigVersion.cmake acslamTargets.cmake; do
+for f in acslamConfig.cmake acslamConfigVersion.cmake acslam-targets.cmake \
+         acslam-{filter,data,evaluation,app}-targets.cmake; do
     find "$work/prefix" -name "$f" | grep -q . || { echo "FAIL: no $f installed"; exit 1; }
 done
 # The installed headers mirror the source tree's, layer folders included (acslam/filter/...).
@@ -27,10 +34,39 @@ if [ "$sanitize" = ON ]; then  # the installed library is instrumented: so must 
 fi
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
-"$cmake" -S "$src/tests/consumer" -B "$work/build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$work/prefix" "${flags[@]}" >"$work/configure.log" 2>&1 ||
-    { cat "$work/configure.log"; echo "FAIL: the consumer does not configure"; exit 1; }
-"$cmake" --build "$work/build" >"$work/build.log" 2>&1 ||
-    { tail -30 "$work/build.log"; echo "FAIL: the consumer does not build"; exit 1; }
+# consume PROJECT_DIR BUILD_DIR: configures and builds it against the installed package.
+consume() {
+    "$cmake" -S "$1" -B "$2" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+        -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$work/prefix" "${flags[@]}" \
+        >"$2.configure.log" 2>&1 ||
+        { cat "$2.configure.log"; echo "FAIL: the consumer $1 does not configure"; exit 1; }
+    "$cmake" --build "$2" >"$2.build.log" 2>&1 ||
+        { tail -30 "$2.build.log"; echo "FAIL: the consumer $1 does not build"; exit 1; }
+}
+consume "$src/tests/consumer" "$work/build"
 "$work/build/replay_kf_slam_demo" "$data/kf-slam_demo.rawlog" \
     "$data/kf-slam_demo_ground_truth_robot_path.txt"
+
+consume "$src/tests/consumer/filter" "$work/build-filter"
+# What find_package(acslam COMPONENTS filter) searched for: each package found leaves its
+# cache entry (PACKAGE_DIR, or FindX11's X11_X11_LIB).
+searched=$(grep -E '^(mrpt-slam|mrpt-maps|mrpt-gui|mrpt-tclap|OpenCV)_DIR:|^X11_X11_LIB:' \
+    "$work/build-filter/CMakeCache.txt" || true)
+[ -z "$searched" ] || { echo "FAIL: find_package(acslam COMPONENTS filter) looked for more than" \
+                             "the filter needs:"; echo "$searched"; exit 1; }
+bin=$work/build-filter/filter_only_kf_slam_demo
+"$bin" "$data/kf-slam_demo.rawlog" "$data/kf-slam_demo_ground_truth_robot_path.txt"
+command -v readelf >/dev/null && command -v ldd >/dev/null ||
+    { echo "FAIL: needs readelf (binutils) and ldd (libc-bin)"; exit 1; }
+needed() { readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'; }
+direct=$(needed "$bin" | grep -E '^lib(opencv|X11|mrpt-gui)' || true)
+[ -z "$direct" ] || { echo "FAIL: the filter-only program links directly:" $direct; exit 1; }
+loaded=$(ldd "$bin")
+gui=$(grep -E 'libmrpt-gui' <<<"$loaded" || true)
+[ -z "$gui" ] || { echo "FAIL: the filter-only program loads mrpt-gui:" $gui; exit 1; }
+echo "filter only: $(needed "$bin" | wc -l) direct libraries, none of OpenCV, X11 or mrpt-gui;" \
+     "$(grep -c '=>' <<<"$loaded") loaded in all, no mrpt-gui. Of those, these need OpenCV or X11:"
+for lib in $(awk '$2 == "=>" && $3 ~ /^\// {print $3}' <<<"$loaded"); do
+    n=$(needed "$lib" | grep -E '^lib(opencv|X11)' | tr '\n' ' ' || true)
+    [ -z "$n" ] || echo "  $(basename "$lib"): $n"
+done

@@ -7,8 +7,11 @@
 #   evaluation/   runs, metrics, MRPT's baselines, comparisons, figures
 #   app/          the CLI as a class, its progress line and live view
 # Public headers are include/acslam/LAYER/X.h, sources src/LAYER/X.cpp, private headers of one
-# layer src/LAYER/detail/X.h. Checked, for every file under libacslam/include and libacslam/src:
-#  - it sits in a layer's folder;
+# layer src/LAYER/detail/X.h; include/acslam/LAYER.h is the layer's umbrella header. Checked, for
+# every file under libacslam/include and libacslam/src:
+#  - it sits in a layer's folder, or is a layer's umbrella;
+#  - every layer has its umbrella, which includes each public header of its layer and, of
+#    acslam, nothing else;
 #  - each #include of acslam names an existing file, as <acslam/LAYER/X.h> (public) or, from
 #    libacslam/src, "detail/X.h" / "LAYER/detail/X.h" (private: of the same layer only);
 #  - what it includes is of its own layer or a lower one;
@@ -34,6 +37,8 @@ layer_of() {
     local l
     case $1 in
     include/acslam/*/*) l=${1#include/acslam/}; l=${l%%/*} ;;
+    include/acslam/*.h)  # a layer's umbrella
+        l=${1#include/acslam/}; l=${l%.h}; [ "$(rank "$l")" -gt 0 ] || l= ;;
     src/detail/*) l=detail ;;
     src/*/*) l=${1#src/}; l=${l%%/*} ;;
     *) l= ;;
@@ -56,12 +61,30 @@ defined=$(for f in include/acslam/*/*.h; do
         sed "s/\$/\t$l/"
 done | LC_ALL=C sort -u)
 
+for l in filter data evaluation app; do
+    [ -f "include/acslam/$l.h" ] ||
+        offence "libacslam/include/acslam/$l.h" "missing: the umbrella of $l/ (includes each of its public headers)"
+done
+
 includes=0 longest=0 longest_file=
 for f in "${files[@]}"; do
     l=$(layer_of "$f")
     if [ -z "$l" ]; then
-        offence "libacslam/$f" "not in a layer's folder (include/acslam/LAYER/, src/LAYER/ or src/detail/)"
+        offence "libacslam/$f" "not in a layer's folder (include/acslam/LAYER/, src/LAYER/ or src/detail/) nor a layer's umbrella (include/acslam/LAYER.h)"
         continue
+    fi
+    umbrella=
+    [ "$f" = "include/acslam/$l.h" ] && umbrella=1
+    if [ -n "$umbrella" ]; then  # every public header of the layer, each once, and only those
+        want=$(cd include && find "acslam/$l" -maxdepth 1 -name '*.h' | LC_ALL=C sort)
+        got=$(sed -nE 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*<(acslam\/[^>]*)>.*/\1/p' "$f" |
+                  LC_ALL=C sort)
+        while read -r h; do
+            [ -n "$h" ] && offence "libacslam/$f" "the umbrella of $l/ does not include <$h>"
+        done < <(LC_ALL=C comm -23 <(echo "$want") <(echo "$got"))
+        while read -r h; do
+            [ -n "$h" ] && offence "libacslam/$f" "includes <$h> twice"
+        done < <(echo "$got" | uniq -d)
     fi
     r=$(rank "$l")
     n=$(wc -l <"$f")
@@ -80,6 +103,10 @@ for f in "${files[@]}"; do
             [ -f "include/$target" ] || { offence "libacslam/$f:$ln" "<$target>: no such public header"; continue; }
             tl=$(layer_of "include/$target")
             [ -n "$tl" ] || { offence "libacslam/$f:$ln" "<$target>: not in a layer's folder"; continue; }
+            if [ -n "$umbrella" ] && [[ $target != acslam/$l/* ]]; then
+                offence "libacslam/$f:$ln" "<$target>: the umbrella of $l/ includes only $l/'s headers"
+                continue
+            fi
         elif [[ $text =~ \#[[:space:]]*include[[:space:]]*\"([^\"]*)\" ]]; then
             target=${BASH_REMATCH[1]}
             includes=$((includes + 1))
