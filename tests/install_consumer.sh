@@ -47,6 +47,11 @@ consume "$src/tests/consumer" "$work/build"
 "$work/build/replay_kf_slam_demo" "$data/kf-slam_demo.rawlog" \
     "$data/kf-slam_demo_ground_truth_robot_path.txt"
 
+# acslam::filter's exported link interface names none of the upper layers' dependencies.
+iface=$(grep -h 'INTERFACE_LINK_LIBRARIES' $(find "$work/prefix" -name acslam-filter-targets.cmake))
+upper=$(grep -oE 'mrpt::(slam|maps|gui|tclap)|opencv[a-z_]*|X11[:A-Za-z0-9_]*|acslam::[a-z]+' \
+        <<<"$iface" || true)
+[ -z "$upper" ] || { echo "FAIL: acslam::filter links" $upper; exit 1; }
 consume "$src/tests/consumer/filter" "$work/build-filter"
 # What find_package(acslam COMPONENTS filter) searched for: each package found leaves its
 # cache entry (PACKAGE_DIR, or FindX11's X11_X11_LIB).
@@ -65,8 +70,28 @@ loaded=$(ldd "$bin")
 gui=$(grep -E 'libmrpt-gui' <<<"$loaded" || true)
 [ -z "$gui" ] || { echo "FAIL: the filter-only program loads mrpt-gui:" $gui; exit 1; }
 echo "filter only: $(needed "$bin" | wc -l) direct libraries, none of OpenCV, X11 or mrpt-gui;" \
-     "$(grep -c '=>' <<<"$loaded") loaded in all, no mrpt-gui. Of those, these need OpenCV or X11:"
+     "$(grep -c '=>' <<<"$loaded") loaded in all, no mrpt-gui"
+# Informative: which MRPT library brings OpenCV and X11 in (NEEDED, followed back from them).
+declare -A needs
 for lib in $(awk '$2 == "=>" && $3 ~ /^\// {print $3}' <<<"$loaded"); do
-    n=$(needed "$lib" | grep -E '^lib(opencv|X11)' | tr '\n' ' ' || true)
-    [ -z "$n" ] || echo "  $(basename "$lib"): $n"
+    needs[$(basename "$lib")]=" $(needed "$lib" | tr '\n' ' ')"
+done
+chain() {  # LIB: LIB <- a library that needs it <- ... up to an MRPT library
+    local x=$1 out=$1 by i
+    for i in 1 2 3 4 5 6; do
+        [[ $x == libmrpt-* ]] && break
+        by=$(for k in "${!needs[@]}"; do if [[ ${needs[$k]} == *" $x "* ]]; then echo "$k"; fi; done |
+                 LC_ALL=C sort | awk '/^libmrpt-/ {print; found=1; exit} NR == 1 {first=$0}
+                                      END {if (!found && first) print first}')
+        [ -n "$by" ] || break
+        out+=" <- $by" x=$by
+    done
+    echo "$out"
+}
+ocv=$(for k in "${!needs[@]}"; do
+          if [[ $k == libmrpt-* && ${needs[$k]} == *" libopencv_"* ]]; then echo "$k"; fi
+      done | LC_ALL=C sort)
+echo "  OpenCV, needed by MRPT's" $ocv
+for k in "${!needs[@]}"; do
+    if [[ $k == libX11.so* ]]; then echo "  X11: $(chain "$k")"; fi
 done
