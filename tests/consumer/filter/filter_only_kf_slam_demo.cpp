@@ -47,7 +47,7 @@ std::vector<mrpt::poses::CPose2D> readRobotPath(const std::string& path)
 int run(char** argv)
 {
     mrpt::obs::CRawlog rawlog;
-    if (!rawlog.loadFromRawLogFile(argv[1]))
+    if (!std::ifstream(argv[1]) || !rawlog.loadFromRawLogFile(argv[1]))
     {
         std::fprintf(stderr, "error: cannot read the rawlog %s\n", argv[1]);
         return 1;
