@@ -7,7 +7,8 @@
 #    and reads the rawlog with MRPT's CRawlog. Its CMake cache must show no search for
 #    mrpt-slam, mrpt-gui, mrpt-tclap, OpenCV or X11, and its program no direct (NEEDED) OpenCV,
 #    X11 or mrpt-gui library, and no mrpt-gui among all it loads (ldd). MRPT's own libmrpt-obs
-#    pulls OpenCV (through mrpt-img) and X11 (through mrpt-opengl's GL) in: printed, not failed.
+#    pulls OpenCV (itself and through mrpt-img) and X11 (through GL's libGLX) in: printed,
+#    not failed.
 # First the installed headers are checked against libacslam/include (the same layer folders).
 # Usage: install_consumer.sh CMAKE BUILD_DIR SOURCE_DIR CXX_COMPILER SANITIZE(ON|OFF)
 set -euo pipefail
