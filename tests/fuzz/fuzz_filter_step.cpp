@@ -107,8 +107,8 @@ std::string fastSlamIni(FuzzedDataProvider& in, unsigned& minParticles, unsigned
     maxParticles = in.ConsumeIntegralInRange<unsigned>(minParticles, 8);
     std::string s = "[FastSLAM]\n";
     const auto key = [&](const char* k, const std::string& v) { s += k + (" = " + v) + "\n"; };
-    key("algorithm",
-        mrpt::typemeta::TEnumType<Algorithm>::value2name(in.PickValueInArray(kAllAlgorithms)));
+    key("algorithm", mrpt::typemeta::TEnumType<acslam::Algorithm>::value2name(
+                         in.PickValueInArray(acslam::kAllAlgorithms)));
     key("use_landmark_ids", in.ConsumeBool() ? "true" : "false");
     const bool mahalanobis = in.ConsumeBool();
     key("association_threshold_type", mahalanobis ? "Mahalanobis" : "LogLikelihood");
