@@ -87,8 +87,9 @@ void FastSlamPdf::recordStep(FastSlamParticle& p, const TPose2D& mapped, const M
     const uint32_t oldest = std::exchange(scratch.oldestSeen, UINT32_MAX);
     if (options.closure.mode == LoopClosureMode::None) return;
     if (p.path.end() != m_steps) return;  // closure turned on mid-run: no path to extend
-    // FastSLAM 1.0 keeps no pose covariance: its posterior is its motion noise.
-    const bool none = options.algorithm == Algorithm::FastSLAM1;
+    // The odometry proposal (FastSLAM 1.0) keeps no pose covariance: its posterior is its motion
+    // noise.
+    const bool none = proposalOf(options.algorithm) == Proposal::Odometry;
     p.path.push_back(mapped, noise, none ? noise : p.meanCov, options.closure.path_window);
     // A landmark not seen last step was found again: the pose is tied to its part of the map.
     if (oldest != UINT32_MAX && size_t(oldest) + 1 < m_steps)
