@@ -32,6 +32,8 @@ acslam_layer(filter
   src/filter/SharedLandmarkMap.cpp
   src/filter/SharedPath.cpp
   src/filter/Resampling.cpp
+  src/filter/Tempering.cpp
+  src/filter/Genealogy.cpp
   src/filter/MotionModel.cpp
   src/filter/JointCompatibility.cpp
   src/filter/LoopClosure.cpp

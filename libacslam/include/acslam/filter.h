@@ -11,7 +11,9 @@
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
 #include <acslam/filter/MotionModel.h>
+#include <acslam/filter/Genealogy.h>
 #include <acslam/filter/Resampling.h>
+#include <acslam/filter/Tempering.h>
 #include <acslam/filter/SharedLandmarkMap.h>
 #include <acslam/filter/SharedPath.h>
 #include <acslam/filter/range_bearing.h>

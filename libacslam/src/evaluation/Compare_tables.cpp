@@ -42,10 +42,11 @@ std::string writeTables(Stats& stats, const std::vector<std::string>& datasets,
            "RMSE / "
         << reference
         << " | final error [m] | yaw RMSE [deg] | landmark RMSE [m] | missed | spurious | "
-           "spurious after map fit | pose NEES "
-           "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+           "spurious after map fit | pose NEES | 95 % coverage | median error / std "
+           "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     locCsv << "dataset,method,seeds,mean_error_m,mean_error_std_m,rmse_m,rmse_std_m,rmse_ratio,"
-              "final_error_m,yaw_rmse_deg,landmark_rmse_m,missed,spurious,nees\n";
+              "final_error_m,yaw_rmse_deg,landmark_rmse_m,missed,spurious,nees,coverage_95,"
+              "median_error_over_std\n";
     rt << "| dataset | method | seeds | particles mean (min..max) | filter CPU [s] | per step [ms] "
           "| CPU / "
        << reference << " | peak memory [MiB] |\n|---|---|---|---|---|---|---|---|\n";
@@ -73,7 +74,9 @@ std::string writeTables(Stats& stats, const std::vector<std::string>& datasets,
                 << fixed(s["landmarks_missed"].mean(), "%.1f") << " | "
                 << fixed(s["landmarks_spurious"].mean(), "%.1f") << " | "
                 << fixed(s["map_fit_spurious"].mean(), "%.1f") << " | "
-                << fixed(s["mean_nees"].mean(), "%.3g") << " |\n";
+                << fixed(s["mean_nees"].mean(), "%.3g") << " | "
+                << fixed(s["position_coverage_95"].mean(), "%.2f") << " | "
+                << fixed(s["median_error_over_std"].mean(), "%.2g") << " |\n";
             locCsv << d << "," << m << "," << n << "," << num(s["mean_position_error_m"].mean())
                    << "," << num(s["mean_position_error_m"].stdev()) << ","
                    << num(s["position_rmse_m"].mean()) << "," << num(s["position_rmse_m"].stdev())
@@ -81,7 +84,8 @@ std::string writeTables(Stats& stats, const std::vector<std::string>& datasets,
                    << num(s["yaw_rmse_deg"].mean()) << "," << num(s["landmark_rmse_m"].mean())
                    << "," << num(s["landmarks_missed"].mean()) << ","
                    << num(s["landmarks_spurious"].mean()) << "," << num(s["mean_nees"].mean())
-                   << "\n";
+                   << "," << num(s["position_coverage_95"].mean()) << ","
+                   << num(s["median_error_over_std"].mean()) << "\n";
             rt << "| " << d << " | " << m << " | " << n << " | "
                << fixed(s["mean_particles"].mean(), "%.1f") << " ("
                << fixed(s["min_particles"].min(), "%.0f") << ".."

@@ -54,6 +54,7 @@ void clearMetrics(SlamResult& r)
     r.position_rmse_m = r.mean_position_error_m = r.max_position_error_m = kNaN;
     r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
     r.mean_nees = r.landmark_rmse_m = kNaN;
+    r.position_coverage_95 = r.median_error_over_std = kNaN;
 }
 
 /** A step's time [s]: its timestamp, or its index when the rawlog has none. */
@@ -171,6 +172,8 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
         rec.landmarks = pdf.bestParticle().landmarks.size();
         rec.pose_cov = pdf.weightedPoseCovariance();
         rec.closures = pdf.lastStepClosures();
+        rec.ancestor_depth = pdf.commonAncestorDepth();
+        rec.weight_exponent = pdf.lastWeightExponent();
         r.filter_cpu_s += rec.cpu_s;
         sumParticles += rec.particles;
         r.min_particles = std::min(r.min_particles, rec.particles);
@@ -273,7 +276,8 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
 
     r.groundTruth.assign(truth.size(), std::nullopt);
     double sumE2 = 0, sumE = 0, sumYaw2 = 0, sumOdo2 = 0, sumNees = 0;
-    size_t neesSteps = 0;
+    size_t neesSteps = 0, covered = 0;
+    std::vector<double> errorOverStd;
     r.evaluated_steps = 0;
     r.max_position_error_m = 0;
     for (size_t k = 0; k < truth.size(); k++)
@@ -302,6 +306,14 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
                                        : positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y},
                                                       rec.pose_cov->topLeftCorner<2, 2>());
             if (std::isfinite(nees)) rec.nees = nees, sumNees += nees, neesSteps++;
+            const Matrix2 P = rec.pose_cov->topLeftCorner<2, 2>();
+            const double positionNees2 = positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y}, P);
+            if (std::isfinite(positionNees2))
+            {
+                constexpr double kChi2Dof2P95 = 5.991464547107979;
+                covered += positionNees2 <= kChi2Dof2P95;
+                errorOverStd.push_back(*rec.position_error_m / std::sqrt(P.trace()));
+            }
         }
         sumOdo2 += mrpt::square(std::hypot(r.odometryPath[k].x - go.x, r.odometryPath[k].y - go.y));
         r.evaluated_steps++;
@@ -315,6 +327,19 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     r.yaw_rmse_deg = hasYaw ? mrpt::RAD2DEG(std::sqrt(sumYaw2 / n)) : kNaN;
     r.odometry_position_rmse_m = std::sqrt(sumOdo2 / n);
     r.mean_nees = neesSteps > 0 ? sumNees / static_cast<double>(neesSteps) : kNaN;
+    r.position_coverage_95 = errorOverStd.empty() ? kNaN
+                                                  : static_cast<double>(covered) /
+                                                        static_cast<double>(errorOverStd.size());
+    r.median_error_over_std = kNaN;
+    if (!errorOverStd.empty())
+    {
+        const auto mid = errorOverStd.begin() + static_cast<std::ptrdiff_t>(errorOverStd.size() / 2);
+        std::nth_element(errorOverStd.begin(), mid, errorOverStd.end());
+        r.median_error_over_std = *mid;
+        if (errorOverStd.size() % 2 == 0)
+            r.median_error_over_std =
+                0.5 * (*mid + *std::max_element(errorOverStd.begin(), mid));
+    }
 }
 
 RunInputs loadRunInputs(const SlamConfig& config)

@@ -81,6 +81,8 @@ std::string metricsJson(const SlamResult& r)
                                                 { return a.cpu_s < b.cpu_s; })
                                    ->cpu_s)},
         {"mean_nees", num(r.mean_nees)},
+        {"position_coverage_95", num(r.position_coverage_95)},
+        {"median_error_over_std", num(r.median_error_over_std)},
         {"landmark_rmse_m", num(r.landmark_rmse_m)},
         {"landmarks_matched", std::to_string(r.landmarks_matched)},
         {"landmarks_missed", std::to_string(r.landmarks_missed)},
@@ -158,7 +160,7 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
         auto f = open("steps.csv");
         f << "step,time_s,particles,ess,landmarks,cpu_s,x,y,yaw_rad,position_error_m,std_x_m,"
              "std_y_m,std_yaw_deg,closures_detected,closures_accepted,closure_jump_m,"
-             "landmarks_moved,landmarks_merged\n";
+             "landmarks_moved,landmarks_merged,ancestor_depth,weight_exponent\n";
         for (size_t k = 0; k < r.steps.size(); k++)
         {
             const auto& s = r.steps[k];
@@ -178,7 +180,8 @@ void writeRunOutputs(const SlamResult& r, const std::string& dir)
             std::snprintf(buf, sizeof(buf), ",%zu,%zu,%.6g,%zu,%zu", c.detected, c.accepted,
                           c.accepted ? c.jump / static_cast<double>(c.accepted) : 0.0, c.moved,
                           c.merged);
-            f << buf << "\n";
+            f << buf << ',' << (s.ancestor_depth ? std::to_string(*s.ancestor_depth) : "") << ','
+              << (s.weight_exponent ? num(*s.weight_exponent) : "") << "\n";
         }
     }
     open("metrics.json") << metricsJson(r);

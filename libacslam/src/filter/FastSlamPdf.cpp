@@ -8,6 +8,7 @@
 #include <acslam/filter/FastSlamPdf.h>
 
 #include <acslam/filter/Resampling.h>
+#include <acslam/filter/Tempering.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservationBearingRange.h>
@@ -48,6 +49,7 @@ void FastSlamPdf::reset(size_t numParticles)
     m_nisCount = 0;
     m_closureWindow.clear();
     m_closuresLastStep = m_closures = {};
+    m_genealogy.clear();
 }
 
 void FastSlamPdf::setMap(const std::vector<Landmark>& map, double cellSize)
@@ -304,7 +306,7 @@ void FastSlamPdf::applyToMap(FastSlamParticle& p, int index, const TPose2D& x, c
  * Each measurement weighs the particle in the same way: an associated, confirmed landmark by
  * its likelihood (at the pose before its correction), a new or tentative one by the new-landmark
  * factor, an outlier or ambiguous one as notApplied() says. */
-void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
+double FastSlamPdf::updateParticle(FastSlamParticle& p, const MotionModel& motion,
                                  const std::vector<Measurement>& measurements,
                                  const std::vector<SensorView>& views,
                                  mrpt::random::CRandomGenerator& rng, Scratch& scratch)
@@ -354,9 +356,9 @@ void FastSlamPdf::updateParticle(FastSlamParticle& p, double& logW, const Motion
     // The pose the step mapped from: FastSLAM 1.0 and 2.0 map from the drawn pose, CESLAM and
     // ACSLAM from the corrected mean.
     recordStep(p, proposal == Proposal::Correction ? p.mean : p.pose, noise, scratch);
-    logW += m_powFactor * stepLogLik;  // [PF_options] powFactor tempers it
     if (options.landmark_existence) scratch.prunedTotal += updateExistence(p, views, scratch);
     if (options.tentative_hits > 0) scratch.prunedTotal += expireTentative(p, scratch);
+    return stepLogLik;
 }
 
 void FastSlamPdf::performSubstitution(const std::vector<size_t>& indx)
@@ -423,6 +425,7 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
             ? tournamentSelection(logW, n, options.tournament_size, m_rng)
             : proportionalResampling(pfOpts.resamplingMethod, logW, n, m_rng);
     performSubstitution(indices);
+    m_genealogy.resampled(m_steps, indices);
     for (auto& p : m_particles) p.log_w = 0;
 }
 
@@ -437,7 +440,6 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
     if (m_steps == 0) options.validate();  // options set in code: the INI's errors, up front
     if (m_steps > 0) resample(pfOpts);
-    m_powFactor = pfOpts.powFactor;
 
     auto odometry = action ? action->getBestMovementEstimation() : nullptr;
     // MRPT ranks odometry by the determinant of its covariance and returns none when that is
@@ -461,11 +463,13 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     updateClosureWindow(measurements);
     screenClosures(motion);
     const size_t n = m_particles.size();
+    m_stepLogLik.assign(n, 0.0);
     if (options.num_threads == 0)
     {
         if (m_scratch.empty()) m_scratch.resize(1);
-        for (auto& p : m_particles)
-            updateParticle(p.d, p.log_w, motion, measurements, views, m_rng, m_scratch[0]);
+        for (size_t i = 0; i < n; i++)
+            m_stepLogLik[i] = updateParticle(m_particles[i].d, motion, measurements, views, m_rng,
+                                             m_scratch[0]);
     }
     else
     {
@@ -482,8 +486,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             try
             {
                 for (size_t i = t * n / threads; i < (t + 1) * n / threads; i++)
-                    updateParticle(m_particles[i].d, m_particles[i].log_w, motion, measurements,
-                                   views, m_slotRng[i], m_scratch[t]);
+                    m_stepLogLik[i] = updateParticle(m_particles[i].d, motion, measurements,
+                                                     views, m_slotRng[i], m_scratch[t]);
             }
             catch (...)
             {
@@ -497,6 +501,10 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
         for (const auto& e : errors)
             if (e) std::rethrow_exception(e);
     }
+    // [PF_options] powFactor tempers the step's likelihoods, or less (tempering_ess_floor).
+    m_weightExponent = temperingExponent(logWBefore, m_stepLogLik, options.tempering_ess_floor,
+                                         pfOpts.powFactor);
+    for (size_t i = 0; i < n; i++) m_particles[i].log_w += m_weightExponent * m_stepLogLik[i];
     recoverFromUnderflow(logWBefore);
     m_closuresLastStep = {};
     for (Scratch& sc : m_scratch)

@@ -79,6 +79,12 @@ const std::vector<detail::Option<O>>& declarations()
                       "covariance (moved by the odometry); false: the motion's covariance alone "
                       "(the paper)"),
             preset,
+            option<O>(
+                "tempering_ess_floor", &O::tempering_ess_floor,
+                "adaptive tempering: each step's likelihoods are raised to the largest exponent "
+                "(at most [PF_options] powFactor) that keeps the step's conditional ESS at least "
+                "this share of the particle count; 0: the exponent is powFactor",
+                [](double v) { return v >= 0 && v < 1; }, "must be in [0, 1)"),
             option<O>("resampling_schedule", &O::resampling_schedule,
                       "WhenEssLow (resample when ESS < [PF_options] BETA * M) | EveryStep "
                       "(after every step with measurements, as the paper's ACSLAM)"),

@@ -105,6 +105,12 @@ struct StepRecord
     std::optional<double> position_error_m;  //!< vs ground truth
     std::optional<double> yaw_error_rad;
     std::optional<double> nees;  //!< pose NEES (with yaw) or position NEES (without)
+    /** Depth of the particles' most recent common ancestor [steps] (see
+     * FastSlamPdf::commonAncestorDepth()); empty: not a particle filter. */
+    std::optional<size_t> ancestor_depth;
+    /** The exponent of the step's likelihoods in the weights (powFactor, or less with
+     * tempering_ess_floor); empty: not a particle filter. */
+    std::optional<double> weight_exponent;
     ClosureStats closures;       //!< the step's loop closures, over its particles
 };
 
@@ -130,6 +136,12 @@ struct SlamResult
     double mean_particles = 0, filter_cpu_s = 0;
     size_t min_particles = 0, max_particles = 0;
     double mean_nees = 0;        //!< over the steps with truth and a covariance; NaN: none
+    /** Honesty of the stated uncertainty, over the steps with truth and a covariance (NaN:
+     * none): the share of steps whose true position lies inside the estimate's 95 % ellipse
+     * (position NEES of the 2x2 block <= 5.991, the chi-square 2-dof 95 % quantile; a
+     * consistent filter gives 0.95), and the median of the position error over
+     * sqrt(std_x^2 + std_y^2) (a consistent filter with equal axes gives sqrt(ln 2) = 0.83). */
+    double position_coverage_95 = 0, median_error_over_std = 0;
     double landmark_rmse_m = 0;  //!< after matching estimated to true landmarks; NaN: none
     size_t landmarks_matched = 0, landmarks_missed = 0, landmarks_spurious = 0;
     /** The map against the true (or reference) landmarks after an SE(2) fit of the map

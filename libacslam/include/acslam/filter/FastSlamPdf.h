@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <acslam/filter/Genealogy.h>
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
 #include <acslam/filter/MotionModel.h>
@@ -248,6 +249,12 @@ public:
          * covariance, as the paper does). */
         bool carry_pose_covariance = false;
 
+        /** Adaptive tempering (see temperingExponent()): each step's log-likelihoods are
+         * multiplied by the largest exponent, at most [PF_options] powFactor, for which the
+         * step's conditional ESS stays at least this share of the particle count, so that no
+         * single step's measurements collapse the cloud; 0: the exponent is powFactor. */
+        double tempering_ess_floor = 0;
+
         /** Applied first when loading: a named set of the defaults below. */
         Preset preset = Preset::None;
 
@@ -388,6 +395,15 @@ public:
     size_t underflowSteps() const { return m_underflowSteps; }
     /** The loop closures of the last step (summed over its particles). */
     const ClosureStats& lastStepClosures() const { return m_closuresLastStep; }
+    /** After a step: how many steps back the particles' most recent common ancestor lies
+     * (Genealogy::commonAncestorDepth()); 0 before the first step. */
+    size_t commonAncestorDepth() const
+    {
+        return m_steps == 0 ? 0 : m_genealogy.commonAncestorDepth(m_steps - 1, m_particles.size());
+    }
+    /** The exponent the last step's likelihoods were raised to ([PF_options] powFactor, or
+     * less with tempering_ess_floor). */
+    double lastWeightExponent() const { return m_weightExponent; }
     /** The loop closures of every step so far. */
     const ClosureStats& closures() const { return m_closures; }
 
@@ -532,9 +548,9 @@ private:
      * (plus, carry_pose_covariance, the last step's moved by the odometry). */
     PoseGaussian priorPose(const FastSlamParticle& p, const MotionModel& motion,
                            const Matrix3& noise, mrpt::random::CRandomGenerator& rng) const;
-    /** The one update loop of all algorithms (see proposalOf()): p moved, weighed by this
-     * step's measurements (log weight `logW`) and its map updated. */
-    void updateParticle(FastSlamParticle& p, double& logW, const MotionModel& motion,
+    /** The one update loop of all algorithms (see proposalOf()): p moved and its map updated;
+     * returns the log-likelihood of this step's measurements (the step weighs it, tempered). */
+    double updateParticle(FastSlamParticle& p, const MotionModel& motion,
                         const std::vector<Measurement>& measurements,
                         const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
                         Scratch& scratch);
@@ -572,7 +588,9 @@ private:
     double m_outliers = 0;
     double m_nisSum = 0;
     size_t m_nisCount = 0;
-    double m_powFactor = 1;  //!< [PF_options] powFactor of the current step
+    double m_weightExponent = 1;  //!< the exponent of the last step's likelihoods
+    std::vector<double> m_stepLogLik;  //!< per particle: the current step's log-likelihood
+    Genealogy m_genealogy;
     std::vector<ClosureObservation> m_closureWindow;
     ClosureStats m_closuresLastStep, m_closures;
     bool m_closureScreen = false;  //!< screenClosures(): this step's particles look for closures

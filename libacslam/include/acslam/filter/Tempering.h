@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Tempering.h
+ * @brief Adaptive tempering of a step's weights: the largest exponent of the step's likelihoods
+ * for which the conditional effective sample size stays above a floor (Zhou, Johansen and Aston,
+ * 2016), so that one step's measurements cannot leave the cloud with one lineage.
+ */
+#pragma once
+
+#include <vector>
+
+namespace acslam
+{
+/** The conditional ESS of a step, as a share of the particle count: with W_i the weights
+ * before the step (normalized from `logWBefore`) and u_i = exp(exponent * stepLogLik_i),
+ * (sum W_i u_i)^2 / (sum W_i u_i^2), in (0, 1]: 1 when the step changes no relative weight. */
+double conditionalEssShare(const std::vector<double>& logWBefore,
+                           const std::vector<double>& stepLogLik, double exponent);
+
+/** The largest exponent in (0, `maxExponent`] whose conditionalEssShare() is at least `floor`
+ * (`maxExponent` itself when it passes; floor <= 0: `maxExponent`), by bisection to a relative
+ * 1e-3. The share falls as the exponent grows, so every exponent below it passes too. */
+double temperingExponent(const std::vector<double>& logWBefore,
+                         const std::vector<double>& stepLogLik, double floor, double maxExponent);
+
+}  // namespace acslam
