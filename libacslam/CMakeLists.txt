@@ -34,6 +34,7 @@ acslam_layer(filter
   src/filter/Resampling.cpp
   src/filter/Tempering.cpp
   src/filter/Genealogy.cpp
+  src/filter/Drift.cpp
   src/filter/MotionModel.cpp
   src/filter/JointCompatibility.cpp
   src/filter/LoopClosure.cpp

@@ -11,6 +11,7 @@
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
 #include <acslam/filter/MotionModel.h>
+#include <acslam/filter/Drift.h>
 #include <acslam/filter/Genealogy.h>
 #include <acslam/filter/Resampling.h>
 #include <acslam/filter/Tempering.h>

@@ -113,7 +113,7 @@ Matrix3 FastSlamPdf::weightedPoseCovariance() const
         const Vector3 d(p.d.mean.x - mean.x, p.d.mean.y - mean.y,
                         wrapAngle(p.d.mean.phi - mean.phi));
         sw += w;
-        cov += w * (d * d.transpose() + p.d.meanCov);
+        cov += w * (d * d.transpose() + p.d.meanCov + p.d.drift);
     }
     return cov / sw;
 }
@@ -244,6 +244,8 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
         }
     }
     Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
+    if (options.drift_covariance)
+        anchorLandmark(lm, x, scratch.mappedFromCov);
     if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
     lm.born = lm.seen = static_cast<uint32_t>(m_steps);
     p.newLandmarkStep = static_cast<uint32_t>(m_steps);
@@ -321,6 +323,9 @@ double FastSlamPdf::updateParticle(FastSlamParticle& p, const MotionModel& motio
     const Matrix3 J = composeJacobianIncrement(p.pose);
     const Matrix3 noise = J * motion.cov() * J.transpose();  // motion noise in the world frame
     PoseGaussian pose = priorPose(p, motion, noise, rng);
+    const bool drift = options.drift_covariance;
+    if (drift) p.drift = predictDrift(p.drift, p.pose, motion.mean(), noise);
+    DriftUpdate driftUpdate;
     double stepLogLik = 0;  // the log-likelihood of this step's measurements
     stepLogLik += closeLoop(p, pose, scratch);
     if (!corrects) p.pose = p.mean = pose.mean;  // FastSLAM 1.0: the drawn pose is final
@@ -338,11 +343,15 @@ double FastSlamPdf::updateParticle(FastSlamParticle& p, const MotionModel& motio
         // A new or tentative landmark is not yet evidence about the pose.
         const bool evidence = a.index >= 0 && !isTentative(p, a.index);
         stepLogLik += evidence ? weightOf(a, scratch) : newLandmarkLogWeight(m);
+        if (evidence && drift) driftUpdate.observe(p.landmarks[a.index], pose.mean);
         if (evidence && corrects) correctPose(pose, a.pred, a.Q, m.z);
         if (deferMap)
             scratch.updates.emplace_back(a.index, &m);
         else
+        {
+            if (drift) scratch.mappedFromCov = p.drift + (corrects ? pose.cov : Matrix3::Zero());
             applyToMap(p, a.index, pose.mean, m, scratch);
+        }
     }
     if (corrects)
     {
@@ -352,7 +361,9 @@ double FastSlamPdf::updateParticle(FastSlamParticle& p, const MotionModel& motio
         p.mean = pose.mean;
         p.meanCov = pose.cov;
     }
+    if (drift && deferMap) scratch.mappedFromCov = p.drift + p.meanCov;
     for (const auto& [index, m] : scratch.updates) applyToMap(p, index, p.pose, *m, scratch);
+    if (drift) p.drift = driftUpdate.result(p.drift);
     // The pose the step mapped from: FastSLAM 1.0 and 2.0 map from the drawn pose, CESLAM and
     // ACSLAM from the corrected mean.
     recordStep(p, proposal == Proposal::Correction ? p.mean : p.pose, noise, scratch);

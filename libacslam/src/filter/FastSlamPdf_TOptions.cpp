@@ -79,6 +79,10 @@ const std::vector<detail::Option<O>>& declarations()
                       "covariance (moved by the odometry); false: the motion's covariance alone "
                       "(the paper)"),
             preset,
+            option<O>("drift_covariance", &O::drift_covariance,
+                      "true: each particle keeps a drift covariance (grown by the motion, reset "
+                      "by the best-anchored landmark it re-observes) that the reported pose "
+                      "covariance adds; the estimates are unchanged"),
             option<O>(
                 "tempering_ess_floor", &O::tempering_ess_floor,
                 "adaptive tempering: each step's likelihoods are raised to the largest exponent "

@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <acslam/filter/Drift.h>
 #include <acslam/filter/Genealogy.h>
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
@@ -133,6 +134,9 @@ struct FastSlamParticle
      * weights select among the drawn poses): the pose itself. */
     TPose2D mean{0, 0, 0};
     Matrix3 meanCov = Matrix3::Zero();  //!< that Gaussian's covariance (FastSLAM 1.0: zero)
+    /** drift_covariance: how far the pose may lie from the world frame in ways the particle's
+     * own map cannot show (see Drift.h); zero otherwise. */
+    Matrix3 drift = Matrix3::Zero();
     SharedLandmarkMap landmarks;
     /** tentative_hits: indices of the landmarks not yet confirmed (in creation order). */
     std::vector<uint32_t> tentative;
@@ -254,6 +258,11 @@ public:
          * step's conditional ESS stays at least this share of the particle count, so that no
          * single step's measurements collapse the cloud; 0: the exponent is powFactor. */
         double tempering_ess_floor = 0;
+
+        /** Every algorithm: each particle keeps a drift covariance (Drift.h), grown by the
+         * motion and reset by the best-anchored landmark it re-observes, and the reported pose
+         * covariance (weightedPoseCovariance()) adds it; the estimates are unchanged. */
+        bool drift_covariance = false;
 
         /** Applied first when loading: a named set of the defaults below. */
         Preset preset = Preset::None;
@@ -479,6 +488,9 @@ private:
         double nisSum = 0;             //!< meanNis(): not yet counted
         size_t nisCount = 0;
         ClosureStats closures;  //!< this step's, not yet counted
+        /** drift_covariance: the world-frame covariance of the pose new landmarks are mapped
+         * from (the drift plus the pose Gaussian's), which they record (anchorLandmark()). */
+        Matrix3 mappedFromCov = Matrix3::Zero();
         /** The earliest step in which a landmark associated this step had last been seen. */
         uint32_t oldestSeen = UINT32_MAX;
     };

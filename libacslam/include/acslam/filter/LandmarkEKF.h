@@ -7,6 +7,8 @@
 
 #include <acslam/filter/range_bearing.h>
 
+#include <array>
+
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +28,9 @@ struct Landmark
     uint16_t hits = 0;
     /** Measurements that created or updated it (summed when loop closure merges two). */
     uint32_t observations = 1;
+    /** drift_covariance: the pose it was mapped from (x, y [m]) and that pose's world-frame
+     * covariance then (xx, xy, xphi, yy, yphi, phiphi) (see Drift.h); zero: known exactly. */
+    std::array<float, 8> drift{0, 0, 0, 0, 0, 0, 0, 0};
 };
 
 /** A particle's landmark map. */

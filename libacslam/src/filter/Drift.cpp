@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/** @file Drift.cpp
+ * @brief The drift covariance's motion, landmark anchors and per-step reset.
+ */
+#include <acslam/filter/Drift.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace acslam
+{
+Matrix3 predictDrift(const Matrix3& D, const TPose2D& pose, const TPose2D& u, const Matrix3& noise)
+{
+    const double c = std::cos(pose.phi), s = std::sin(pose.phi);
+    Matrix3 F = Matrix3::Identity();
+    F(0, 2) = -u.x * s - u.y * c;
+    F(1, 2) = u.x * c - u.y * s;
+    return F * D * F.transpose() + noise;
+}
+
+void anchorLandmark(Landmark& lm, const TPose2D& x, const Matrix3& C)
+{
+    if (!C.allFinite()) return;
+    const auto f = [](double v) { return static_cast<float>(v); };
+    lm.drift = {f(x.x),    f(x.y),    f(C(0, 0)), f(C(0, 1)),
+                f(C(0, 2)), f(C(1, 1)), f(C(1, 2)), f(C(2, 2))};
+}
+
+void DriftUpdate::observe(const Landmark& lm, const TPose2D& x)
+{
+    const auto& a = lm.drift;
+    Matrix3 C;
+    C << a[2], a[3], a[4], a[3], a[5], a[6], a[4], a[6], a[7];
+    // A rigid error of the pose the landmark was mapped from, moved to x: a heading error turns
+    // the displacement since then.
+    Matrix3 J = Matrix3::Identity();
+    J(0, 2) = -(x.y - a[1]);
+    J(1, 2) = x.x - a[0];
+    const Matrix3 P = J * C * J.transpose();
+    const double trace = P(0, 0) + P(1, 1);
+    if (P.allFinite() && trace < m_bestTrace) m_bestTrace = trace, m_best = P;
+}
+
+Matrix3 DriftUpdate::result(const Matrix3& D) const
+{
+    return m_bestTrace < D(0, 0) + D(1, 1) ? m_best : D;
+}
+
+}  // namespace acslam
