@@ -22,6 +22,7 @@ add_executable(acslam_tests
   test_progress.cpp
   test_resume.cpp
   test_loop_closure.cpp
+  test_consistency.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 # As for libacslam's RunMap.cpp: UBSan misreads the layout of mrpt::opengl's classes.

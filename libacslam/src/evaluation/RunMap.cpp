@@ -106,7 +106,7 @@ MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::strin
     f.estimatedPathLabel =
         r.config.run.method == Method::MRPT_EKF               ? "estimated path (EKF mean)"
         : r.config.run.method == Method::MRPT_RBPF            ? "estimated path (weighted mean)"
-        : r.config.run.estimate == PoseEstimate::WeightedMean ? "estimated path (weighted mean)"
+        : r.config.effectiveEstimate() == PoseEstimate::WeightedMean ? "estimated path (weighted mean)"
                                                               : "estimated path (best particle)";
     return f;
 }

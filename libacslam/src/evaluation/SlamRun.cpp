@@ -163,8 +163,9 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
                                      detail::innermostMessage(e));
         }
         StepRecord rec;
-        rec.pose = config.run.estimate == PoseEstimate::BestParticle ? pdf.bestParticle().mean
-                                                                     : pdf.weightedMeanPose();
+        rec.pose = config.effectiveEstimate() == PoseEstimate::BestParticle
+                       ? pdf.bestParticle().mean
+                       : pdf.weightedMeanPose();
         rec.cpu_s = cpu() - t0;
         rec.time = stepTime(step, k);
         rec.particles = pdf.particlesCount();
@@ -333,12 +334,12 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     r.median_error_over_std = kNaN;
     if (!errorOverStd.empty())
     {
-        const auto mid = errorOverStd.begin() + static_cast<std::ptrdiff_t>(errorOverStd.size() / 2);
+        const auto mid =
+            errorOverStd.begin() + static_cast<std::ptrdiff_t>(errorOverStd.size() / 2);
         std::nth_element(errorOverStd.begin(), mid, errorOverStd.end());
         r.median_error_over_std = *mid;
         if (errorOverStd.size() % 2 == 0)
-            r.median_error_over_std =
-                0.5 * (*mid + *std::max_element(errorOverStd.begin(), mid));
+            r.median_error_over_std = 0.5 * (*mid + *std::max_element(errorOverStd.begin(), mid));
     }
 }
 

@@ -142,7 +142,9 @@ const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
                   "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF]) | "
                   "MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])"),
         option<O>("estimate", &O::estimate,
-                  "BestParticle (heaviest particle, as the paper) | WeightedMean"),
+                  "Auto (WeightedMean; [FastSLAM] preset = Paper: BestParticle) | BestParticle "
+                  "(heaviest particle, as the paper) | WeightedMean (the particles' weighted "
+                  "mean)"),
     };
     return all;
 }

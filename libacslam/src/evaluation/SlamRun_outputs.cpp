@@ -58,7 +58,7 @@ std::string metricsJson(const SlamResult& r)
         {"alignment_x_m", num(r.alignment.x)},
         {"alignment_y_m", num(r.alignment.y)},
         {"alignment_yaw_deg", num(mrpt::RAD2DEG(r.alignment.phi))},
-        {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.run.estimate))},
+        {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.effectiveEstimate()))},
         {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
         {"steps", std::to_string(r.steps.size())},
         {"complete", r.complete ? "true" : "false"},

@@ -22,7 +22,7 @@ void anchorLandmark(Landmark& lm, const TPose2D& x, const Matrix3& C)
 {
     if (!C.allFinite()) return;
     const auto f = [](double v) { return static_cast<float>(v); };
-    lm.drift = {f(x.x),    f(x.y),    f(C(0, 0)), f(C(0, 1)),
+    lm.drift = {f(x.x),     f(x.y),     f(C(0, 0)), f(C(0, 1)),
                 f(C(0, 2)), f(C(1, 1)), f(C(1, 2)), f(C(2, 2))};
 }
 

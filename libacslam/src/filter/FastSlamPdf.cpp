@@ -244,8 +244,7 @@ void FastSlamPdf::addLandmark(FastSlamParticle& p, const TPose2D& x, const Measu
         }
     }
     Landmark lm = initLandmark(x, m.sensor, m.z, m.R, options.use_landmark_ids ? m.id : -1);
-    if (options.drift_covariance)
-        anchorLandmark(lm, x, scratch.mappedFromCov);
+    if (options.drift_covariance) anchorLandmark(lm, x, scratch.mappedFromCov);
     if (options.landmark_existence) lm.existence = static_cast<float>(options.existence_hit);
     lm.born = lm.seen = static_cast<uint32_t>(m_steps);
     p.newLandmarkStep = static_cast<uint32_t>(m_steps);
@@ -309,9 +308,9 @@ void FastSlamPdf::applyToMap(FastSlamParticle& p, int index, const TPose2D& x, c
  * its likelihood (at the pose before its correction), a new or tentative one by the new-landmark
  * factor, an outlier or ambiguous one as notApplied() says. */
 double FastSlamPdf::updateParticle(FastSlamParticle& p, const MotionModel& motion,
-                                 const std::vector<Measurement>& measurements,
-                                 const std::vector<SensorView>& views,
-                                 mrpt::random::CRandomGenerator& rng, Scratch& scratch)
+                                   const std::vector<Measurement>& measurements,
+                                   const std::vector<SensorView>& views,
+                                   mrpt::random::CRandomGenerator& rng, Scratch& scratch)
 {
     const Proposal proposal = proposalOf(options.algorithm);
     const bool corrects = proposal != Proposal::Odometry;
@@ -479,8 +478,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     {
         if (m_scratch.empty()) m_scratch.resize(1);
         for (size_t i = 0; i < n; i++)
-            m_stepLogLik[i] = updateParticle(m_particles[i].d, motion, measurements, views, m_rng,
-                                             m_scratch[0]);
+            m_stepLogLik[i] =
+                updateParticle(m_particles[i].d, motion, measurements, views, m_rng, m_scratch[0]);
     }
     else
     {
@@ -497,8 +496,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             try
             {
                 for (size_t i = t * n / threads; i < (t + 1) * n / threads; i++)
-                    m_stepLogLik[i] = updateParticle(m_particles[i].d, motion, measurements,
-                                                     views, m_slotRng[i], m_scratch[t]);
+                    m_stepLogLik[i] = updateParticle(m_particles[i].d, motion, measurements, views,
+                                                     m_slotRng[i], m_scratch[t]);
             }
             catch (...)
             {
@@ -513,8 +512,8 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             if (e) std::rethrow_exception(e);
     }
     // [PF_options] powFactor tempers the step's likelihoods, or less (tempering_ess_floor).
-    m_weightExponent = temperingExponent(logWBefore, m_stepLogLik, options.tempering_ess_floor,
-                                         pfOpts.powFactor);
+    m_weightExponent =
+        temperingExponent(logWBefore, m_stepLogLik, options.tempering_ess_floor, pfOpts.powFactor);
     for (size_t i = 0; i < n; i++) m_particles[i].log_w += m_weightExponent * m_stepLogLik[i];
     recoverFromUnderflow(logWBefore);
     m_closuresLastStep = {};

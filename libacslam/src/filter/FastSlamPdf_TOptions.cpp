@@ -36,7 +36,8 @@ const std::vector<detail::Option<O>>& declarations()
         auto preset = option<O>(
             "preset", &O::preset,
             "None | Paper (ACSLAM as the paper has it: resampling_schedule = EveryStep, "
-            "resampling_selection = Tournament, loop_closure = None) | Adaptive (the best adaptive "
+            "resampling_selection = Tournament, loop_closure = None, drift_covariance = false, "
+            "and [SLAM_App] estimate Auto = BestParticle) | Adaptive (the best adaptive "
             "configuration "
             "measured: count_rule = Ess, 10..20, WhenEssLow, Proportional) | Kld "
             "(KLD-sampling: epsilon 0.2, bins 0.2 m x 5 deg, 5..50); applied first, the keys "
@@ -285,6 +286,7 @@ void FastSlamPdf::TOptions::applyPreset(Preset p)
         resampling_schedule = ResamplingSchedule::EveryStep;
         resampling_selection = ResamplingSelection::Tournament;
         closure.mode = LoopClosureMode::None;
+        drift_covariance = false;
     }
     if (p != Preset::Adaptive && p != Preset::Kld) return;
     resampling_schedule = ResamplingSchedule::WhenEssLow;

@@ -22,6 +22,7 @@ namespace acslam
 /** Which pose a step reports. */
 enum class PoseEstimate
 {
+    Auto,          //!< WeightedMean; with [FastSLAM] preset = Paper, BestParticle (the paper's)
     BestParticle,  //!< the heaviest particle's pose (as in the paper)
     WeightedMean   //!< the weighted mean of all particles
 };
@@ -61,7 +62,7 @@ struct SlamRunOptions : public mrpt::config::CLoadableOptions
     double initial_map_std = 0.01;     //!< [m] position sigma of each initial_map landmark
     uint32_t random_seed = 1;          //!< seed of the filter's random stream
     Method method = Method::FastSLAM;  //!< what runs
-    PoseEstimate estimate = PoseEstimate::BestParticle;
+    PoseEstimate estimate = PoseEstimate::Auto;
 };
 
 /** Everything one run was configured with. */
@@ -88,6 +89,13 @@ struct SlamConfig
      * message the INI would get); fromIni() and runSlam() call it, so a config built in code
      * fails before the run starts. */
     void validate() const;
+    /** run.estimate with Auto resolved for slam.preset. */
+    PoseEstimate effectiveEstimate() const
+    {
+        if (run.estimate != PoseEstimate::Auto) return run.estimate;
+        return slam.preset == Preset::Paper ? PoseEstimate::BestParticle
+                                            : PoseEstimate::WeightedMean;
+    }
     /** Writes all four sections, every key commented with its meaning and units. */
     void saveToIni(mrpt::config::CConfigFileBase& ini) const;
 };
@@ -111,7 +119,7 @@ struct StepRecord
     /** The exponent of the step's likelihoods in the weights (powFactor, or less with
      * tempering_ess_floor); empty: not a particle filter. */
     std::optional<double> weight_exponent;
-    ClosureStats closures;       //!< the step's loop closures, over its particles
+    ClosureStats closures;  //!< the step's loop closures, over its particles
 };
 
 /** Result of a run. */
@@ -135,7 +143,7 @@ struct SlamResult
     double final_position_error_m = 0, yaw_rmse_deg = 0, odometry_position_rmse_m = 0;
     double mean_particles = 0, filter_cpu_s = 0;
     size_t min_particles = 0, max_particles = 0;
-    double mean_nees = 0;        //!< over the steps with truth and a covariance; NaN: none
+    double mean_nees = 0;  //!< over the steps with truth and a covariance; NaN: none
     /** Honesty of the stated uncertainty, over the steps with truth and a covariance (NaN:
      * none): the share of steps whose true position lies inside the estimate's 95 % ellipse
      * (position NEES of the 2x2 block <= 5.991, the chi-square 2-dof 95 % quantile; a
@@ -262,6 +270,7 @@ MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_RBPF, "MRPT_RBPF");
 MRPT_ENUM_TYPE_END()
 
 MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PoseEstimate)
+MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::Auto, "Auto");
 MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::BestParticle, "BestParticle");
 MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::WeightedMean, "WeightedMean");
 MRPT_ENUM_TYPE_END()

@@ -28,8 +28,7 @@ namespace acslam
 {
 /** The drift of a pose moved by increment `u` from `pose`: F D F^T + noise, F the Jacobian of
  * pose (+) u with respect to pose, `noise` the step's motion covariance in the world frame. */
-Matrix3 predictDrift(const Matrix3& D, const TPose2D& pose, const TPose2D& u,
-                     const Matrix3& noise);
+Matrix3 predictDrift(const Matrix3& D, const TPose2D& pose, const TPose2D& u, const Matrix3& noise);
 
 /** Records in `lm` (just created) the pose `x` it was mapped from and that pose's world-frame
  * covariance `C`. */

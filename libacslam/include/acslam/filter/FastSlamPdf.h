@@ -113,7 +113,8 @@ enum class Preset
 {
     None,  //!< acslam's defaults
     /** ACSLAM as the paper describes it (and as acslam ran it before the accuracy work):
-     * resampling_schedule = EveryStep, resampling_selection = Tournament, no loop closure. */
+     * resampling_schedule = EveryStep, resampling_selection = Tournament, no loop closure, no
+     * drift covariance (and [SLAM_App] estimate = Auto reports the best particle). */
     Paper,
     /** The best adaptive configuration measured (issue 13, the same on every dataset): the
      * ESS rule within 10..20, resampling when ESS < BETA M, in proportion to the weights. */
@@ -262,7 +263,7 @@ public:
         /** Every algorithm: each particle keeps a drift covariance (Drift.h), grown by the
          * motion and reset by the best-anchored landmark it re-observes, and the reported pose
          * covariance (weightedPoseCovariance()) adds it; the estimates are unchanged. */
-        bool drift_covariance = false;
+        bool drift_covariance = true;
 
         /** Applied first when loading: a named set of the defaults below. */
         Preset preset = Preset::None;
@@ -563,9 +564,9 @@ private:
     /** The one update loop of all algorithms (see proposalOf()): p moved and its map updated;
      * returns the log-likelihood of this step's measurements (the step weighs it, tempered). */
     double updateParticle(FastSlamParticle& p, const MotionModel& motion,
-                        const std::vector<Measurement>& measurements,
-                        const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
-                        Scratch& scratch);
+                          const std::vector<Measurement>& measurements,
+                          const std::vector<SensorView>& views, mrpt::random::CRandomGenerator& rng,
+                          Scratch& scratch);
     /** Measurement m applied to p's map from pose x: a new landmark (index < 0), else the EKF
      * update of landmark `index`. */
     void applyToMap(FastSlamParticle& p, int index, const TPose2D& x, const Measurement& m,
@@ -600,7 +601,7 @@ private:
     double m_outliers = 0;
     double m_nisSum = 0;
     size_t m_nisCount = 0;
-    double m_weightExponent = 1;  //!< the exponent of the last step's likelihoods
+    double m_weightExponent = 1;       //!< the exponent of the last step's likelihoods
     std::vector<double> m_stepLogLik;  //!< per particle: the current step's log-likelihood
     Genealogy m_genealogy;
     std::vector<ClosureObservation> m_closureWindow;
