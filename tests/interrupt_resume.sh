@@ -122,7 +122,8 @@ cmp "$work/reference/table_localization.csv" "$work/resumed/table_localization.c
     fail "resumed table_localization.csv differs from the uninterrupted run's"
 cmp <(untimed "$work/reference/runs.csv") <(untimed "$work/resumed/runs.csv") ||
     fail "resumed runs.csv differs from the uninterrupted run's"
-cmp <(cut -d, -f1-7 "$work/reference/steps.csv") <(cut -d, -f1-7 "$work/resumed/steps.csv") ||
+cmp <(cut -d, -f1-7,9- "$work/reference/steps.csv") \
+    <(cut -d, -f1-7,9- "$work/resumed/steps.csv") ||
     fail "resumed steps.csv differs from the uninterrupted run's"
 echo "run: SIGINT and SIGTERM kept the first step (exits 130, 143); compare resumed 2 of 4 jobs" \
     "and matches the uninterrupted run"

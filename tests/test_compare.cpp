@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "test_common.h"
@@ -70,8 +71,8 @@ TEST_CASE("compare: every table row and figure, merge of shards equals the whole
     for (const char* f :
          {"table_localization.csv", "table_runtime.csv", "runs.csv", "steps.csv",
           "fig3_error_vs_step_tiny.png", "fig_particles_tiny.png", "fig_accuracy_cpu_tiny.png",
-          "fig2_tiny_ACSLAM.png", "fig2_tiny_FastSLAM2_ACSLAM.png", "fig2_tiny_MRPT_EKF.png",
-          "fig2_tiny_MRPT_RBPF.png"})
+          "fig_consistency_tiny.png", "fig2_tiny_ACSLAM.png", "fig2_tiny_FastSLAM2_ACSLAM.png",
+          "fig2_tiny_MRPT_EKF.png", "fig2_tiny_MRPT_RBPF.png"})
     {
         INFO(f);
         CHECK(std::filesystem::file_size(dir + "/all/" + f) > 0);
@@ -83,6 +84,23 @@ TEST_CASE("compare: every table row and figure, merge of shards equals the whole
     std::getline(runs, line);
     while (std::getline(runs, line)) rows++;
     CHECK(rows == 12);
+
+    // steps.csv: the filter's own 2 sigma of its position, for every method with a covariance
+    // (all six: the particle filters' weighted cloud, the EKF's).
+    std::istringstream stepRows(slurp(dir + "/all/steps.csv"));
+    std::getline(stepRows, line);
+    CHECK(line ==
+          "dataset,method,seed,step,position_error_m,particles,ess,cpu_s,"
+          "position_2sigma_m");
+    std::set<std::string> withSigma;
+    while (std::getline(stepRows, line))
+    {
+        const std::string sigma = line.substr(line.rfind(',') + 1);
+        const size_t m = line.find(',') + 1;  // the method, the second field
+        if (sigma != "nan" && std::stod(sigma) > 0)
+            withSigma.insert(line.substr(m, line.find(',', m) - m));
+    }
+    CHECK(withSigma.size() == 6);
 
     // Two one-seed shards, merged: the same tables and per-run records as the two-seed run.
     runComparison(opts, Shard::parse("1/2"), dir + "/s1", progress, false);
@@ -122,6 +140,26 @@ TEST_CASE("compare: every table row and figure, merge of shards equals the whole
     CHECK(merged == table);
     CHECK(std::filesystem::exists(dir + "/merged/fig2_tiny_ACSLAM.png"));
     CHECK(std::filesystem::exists(dir + "/merged/fig3_error_vs_step_tiny.png"));
+
+    // A shard of an older version (steps.csv without position_2sigma_m) still merges: its 2
+    // sigma is nan, the figure is drawn from the other shard's; from it alone, no figure.
+    {
+        std::istringstream in(slurp(dir + "/s1/steps.csv"));
+        std::ofstream out(dir + "/s1/steps.csv");
+        for (std::string l; std::getline(in, l);) out << l.substr(0, l.rfind(',')) << "\n";
+    }
+    CHECK(renderReport({dir + "/s1", dir + "/s2"}, dir + "/merged-old", opts.reference) == table);
+    std::istringstream merged2(slurp(dir + "/merged-old/steps.csv"));
+    size_t nan = 0, finite = 0;
+    std::getline(merged2, line);
+    while (std::getline(merged2, line))
+        (line.substr(line.rfind(',') + 1) == "nan" ? nan : finite)++;
+    CHECK(nan > 0);
+    CHECK(finite > 0);
+    CHECK(std::filesystem::exists(dir + "/merged-old/fig_consistency_tiny.png"));
+    renderReport({dir + "/s1"}, dir + "/old-only", opts.reference);
+    CHECK(std::filesystem::exists(dir + "/old-only/fig3_error_vs_step_tiny.png"));
+    CHECK(!std::filesystem::exists(dir + "/old-only/fig_consistency_tiny.png"));
 
     // A shard merged twice is an error naming the run.
     CHECK_THROWS_WITH(renderReport({dir + "/s1", dir + "/s1"}, dir + "/bad", opts.reference),

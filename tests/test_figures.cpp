@@ -394,6 +394,56 @@ TEST_CASE("log axis: ticks and labels are the quantities, 1-2-5 within few decad
     CHECK_THROWS_AS(drawLinePlot("t", "x", "y", {s}, png), std::invalid_argument);
 }
 
+TEST_CASE("line plot: a series' own colour and line style, a log axis' floor", "[figures]")
+{
+    const std::string dir = tempDir("fig_style");
+    // Two series of one colour (a method's error and its 2 sigma): the second in colour 3 as
+    // the first, dashed; nothing in the colour of its position (1).
+    Series a, b;
+    a.label = "error";
+    b.label = "2 sigma";
+    for (int i = 0; i <= 100; i++) a.mean.push_back(1), b.mean.push_back(2);
+    a.colour = b.colour = 3;
+    b.style = LineStyle::Dashed;
+    drawLinePlot("pair", "step", "error [m]", {a, b}, dir + "/pair.png");
+    const cv::Mat pair = readPng(dir + "/pair.png");
+    CHECK(countColour(pair, seriesColour(0)) == 0);
+    CHECK(countColour(pair, seriesColour(1)) == 0);
+    CHECK(countColour(pair, seriesColour(3)) > 3000);  // both curves
+    // The second alone, dashed and solid.
+    drawLinePlot("dashed", "step", "error [m]", {b}, dir + "/dashed.png");
+    b.style = LineStyle::Solid;
+    drawLinePlot("solid", "step", "error [m]", {b}, dir + "/solid.png");
+    const size_t dashed = countColour(readPng(dir + "/dashed.png"), seriesColour(3));
+    const size_t solid = countColour(readPng(dir + "/solid.png"), seriesColour(3));
+    CHECK(dashed > solid / 2);
+    CHECK(dashed < solid * 0.85);
+
+    // A curve falling to 1e-8 and a constant 0.01: with a floor of 1e-3 the axis spans three
+    // decades instead of eight, so the constant is drawn far lower in the image (the falling
+    // curve runs off the bottom, inside the frame's clip).
+    Series fall, flat;
+    fall.label = "falls";
+    flat.label = "0.01";
+    for (int i = 0; i <= 100; i++)
+        fall.mean.push_back(std::pow(10.0, -0.08 * i)), flat.mean.push_back(0.01);
+    const auto rowOfFlat = [&](double floor, const std::string& png)
+    {
+        drawLinePlot("floor", "step", "m", {fall, flat}, png, 900, 500, AxisScale::Linear,
+                     AxisScale::Log, floor);
+        const cv::Mat img = readPng(png);
+        std::vector<int> rows(img.rows, 0);  // pixels of the flat curve's colour per row
+        for (int r = 0; r < img.rows; r++)
+            for (int k = 0; k < img.cols / 2; k++)
+                rows[r] += img.at<cv::Vec3b>(r, k) == bgr(seriesColour(1));
+        return int(std::max_element(rows.begin(), rows.end()) - rows.begin());
+    };
+    const int unfloored = rowOfFlat(0, dir + "/nofloor.png");
+    const int floored = rowOfFlat(1e-3, dir + "/floor.png");
+    CHECK(floored > unfloored + 100);
+    CHECK(rowOfFlat(10, dir + "/above.png") == unfloored);  // above all the data: no floor
+}
+
 TEST_CASE("line plot: a dense jumpy series is its mean per pixel column, its range shaded",
           "[figures]")
 {

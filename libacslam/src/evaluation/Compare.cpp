@@ -140,7 +140,8 @@ const std::vector<std::string> kRunColumns = {"dataset",
                                               "note"};
 
 const std::vector<std::string> kStepColumns = {"dataset",          "method",    "seed", "step",
-                                               "position_error_m", "particles", "ess",  "cpu_s"};
+                                               "position_error_m", "particles", "ess",  "cpu_s",
+                                               "position_2sigma_m"};
 
 size_t runColumn(const std::string& name)
 {
@@ -234,7 +235,12 @@ std::set<JobKey> keepCompleteJobs(const std::string& outDir, const CompareOption
     auto steps = completeCsvLines(stepsPath);
     std::set<JobKey> complete;
     if (runs.empty() || runs[0] != kRunColumns || steps.empty() || steps[0] != kStepColumns)
+    {
+        // Written by another version (other columns), or no records: started afresh.
+        std::filesystem::remove(runsPath);
+        std::filesystem::remove(stepsPath);
         return complete;
+    }
     const auto jobOf = [](const std::vector<std::string>& row) {
         return JobKey{row[0], static_cast<uint32_t>(std::strtoul(row[2].c_str(), nullptr, 10))};
     };
@@ -518,9 +524,13 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
             for (size_t k = 0; k < r.steps.size(); k++)
             {
                 const auto& s = r.steps[k];
+                // The filter's own 2 sigma of its position: 2 sqrt(trace of the xy covariance).
+                const double twoSigma =
+                    s.pose_cov ? 2 * std::sqrt((*s.pose_cov)(0, 0) + (*s.pose_cov)(1, 1)) : kNaN;
                 steps.push_back({ds.name, m.label, std::to_string(job.seed), std::to_string(k),
                                  s.position_error_m ? num(*s.position_error_m) : "nan",
-                                 std::to_string(s.particles), num(s.ess), num(s.cpu_s)});
+                                 std::to_string(s.particles), num(s.ess), num(s.cpu_s),
+                                 num(twoSigma)});
             }
             if (job.seed == figureSeed)
                 saveMapFigure(

@@ -237,6 +237,31 @@ std::vector<Series> accuracyAgainstCpu(std::map<std::string, std::map<std::strin
     }
     return out;
 }
+
+/** The lowest and the highest of the curves' peaks (their largest finite value), over the
+ * curves with a positive peak. */
+std::pair<double, double> peaks(const std::vector<Series>& series)
+{
+    double lowestPeak = std::numeric_limits<double>::infinity(), highestPeak = 0;
+    for (const auto& s : series)
+    {
+        double peak = 0;
+        for (double v : s.mean)
+            if (std::isfinite(v)) peak = std::max(peak, v);
+        if (peak > 0) lowestPeak = std::min(lowestPeak, peak);
+        highestPeak = std::max(highestPeak, peak);
+    }
+    return {lowestPeak, highestPeak};
+}
+
+/** Whether a per-step figure of `series` needs a log y axis: when one curve's peak is more
+ * than ten times another's (e.g. MRPT's RBPF on odometry, 100 m where the others stay within
+ * metres), which would squash the others on a linear axis. */
+bool wideRange(const std::vector<Series>& series)
+{
+    const auto [lowest, highest] = peaks(series);
+    return highest > 10 * lowest;
+}
 }  // namespace
 
 std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
@@ -299,26 +324,38 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
 
     const std::string loc = writeTables(stats, datasets, methods, notes, reference, outDir);
 
-    // Per-step series: error of every method (Fig. 3), ACSLAM's particles and ESS.
+    // Per-step series: error of every method (Fig. 3), ACSLAM's particles and ESS, the
+    // filter's own 2 sigma (the consistency figure).
     struct PerStep
     {
-        std::vector<Stat> error, particles, ess;
+        std::vector<Stat> error, particles, ess, twoSigma;
         void grow(size_t k)
         {
-            if (error.size() <= k) error.resize(k + 1), particles.resize(k + 1), ess.resize(k + 1);
+            if (error.size() <= k)
+                error.resize(k + 1), particles.resize(k + 1), ess.resize(k + 1),
+                    twoSigma.resize(k + 1);
         }
     };
     std::map<std::string, std::map<std::string, PerStep>> per;
     std::vector<std::vector<std::string>> allSteps;
-    std::vector<std::string> stepHeader;
     for (const auto& dir : inputDirs)
     {
         const std::string path = dir + "/steps.csv";
         const Table t = readCsv(path);
-        stepHeader = t.header;
         const size_t cd = t.col("dataset", path), cm = t.col("method", path),
                      ck = t.col("step", path), ce = t.col("position_error_m", path),
                      cp = t.col("particles", path), cs = t.col("ess", path);
+        // Each of kStepColumns in this file, or SIZE_MAX: a column it has not (a folder of an
+        // older version, before position_2sigma_m), read and merged as "nan".
+        std::vector<size_t> from;
+        for (const auto& c : kStepColumns)
+        {
+            const auto it = std::find(t.header.begin(), t.header.end(), c);
+            from.push_back(it == t.header.end() ? SIZE_MAX : size_t(it - t.header.begin()));
+        }
+        const size_t c2s =
+            from[std::find(kStepColumns.begin(), kStepColumns.end(), "position_2sigma_m") -
+                 kStepColumns.begin()];
         for (const auto& row : t.rows)
         {
             auto& ps = per[row[cd]][row[cm]];
@@ -327,17 +364,21 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
             ps.error[k].add(toDouble(row[ce]));
             ps.particles[k].add(toDouble(row[cp]));
             ps.ess[k].add(toDouble(row[cs]));
-            if (!sameDir) allSteps.push_back(row);
+            ps.twoSigma[k].add(c2s == SIZE_MAX ? kNaN : toDouble(row[c2s]));
+            if (sameDir) continue;
+            std::vector<std::string> merged;
+            for (size_t i : from) merged.push_back(i == SIZE_MAX ? "nan" : row[i]);
+            allSteps.push_back(merged);
         }
     }
     if (!sameDir)
     {
         fs::remove(fs::path(outDir) / "steps.csv");
-        appendCsv(outDir + "/steps.csv", stepHeader, allSteps);
+        appendCsv(outDir + "/steps.csv", kStepColumns, allSteps);
     }
     for (const auto& d : datasets)
     {
-        std::vector<Series> err, counts;
+        std::vector<Series> err, counts, consistency;
         for (const auto& m : methods)
         {
             if (!per[d].count(m)) continue;
@@ -353,6 +394,26 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
             s.bandLabel =
                 "min..max over " + std::to_string(stats[d][m]["steps"].v.size()) + " seeds";
             err.push_back(s);
+            // Every method with a covariance: its mean error and its mean 2 sigma, in its Fig. 3
+            // colour, the 2 sigma dashed (dotted where colours repeat and its error is dashed).
+            if (std::any_of(ps.twoSigma.begin(), ps.twoSigma.end(),
+                            [](const Stat& k) { return !k.v.empty(); }))
+            {
+                const int colour = int(err.size() - 1);
+                Series e, sigma;
+                e.label = m + " error";
+                sigma.label = m + " 2 sigma";
+                for (size_t k = 0; k < ps.error.size(); k++)
+                {
+                    e.mean.push_back(ps.error[k].mean());
+                    sigma.mean.push_back(ps.twoSigma[k].mean());
+                }
+                e.colour = sigma.colour = colour;
+                sigma.style =
+                    size_t(colour) / kSeriesColours == 1 ? LineStyle::Dotted : LineStyle::Dashed;
+                consistency.push_back(e);
+                consistency.push_back(sigma);
+            }
             // The count of every method whose count changes (a count rule), and ACSLAM's ESS.
             if (stats[d][m]["min_particles"].min() < stats[d][m]["max_particles"].max() ||
                 m == "ACSLAM")
@@ -373,22 +434,25 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
         if (!counts.empty())
             drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles",
                          counts, outDir + "/fig_particles_" + fileSafe(d) + ".png");
-        // One method far worse than another (e.g. MRPT's RBPF on odometry only: 100 m where
-        // the others stay within metres) would squash the others on a linear axis: log then.
-        double lowestPeak = std::numeric_limits<double>::infinity(), highestPeak = 0;
-        for (const auto& s : err)
-        {
-            double peak = 0;
-            for (double v : s.mean)
-                if (std::isfinite(v)) peak = std::max(peak, v);
-            if (peak > 0) lowestPeak = std::min(lowestPeak, peak);
-            highestPeak = std::max(highestPeak, peak);
-        }
-        const bool logError = highestPeak > 10 * lowestPeak;
+        const bool logError = wideRange(err);
         drawLinePlot("Localization error per step, " + d, "step",
                      logError ? "position error [m], log scale" : "position error [m]", err,
                      outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png", 900, 500,
                      AxisScale::Linear, logError ? AxisScale::Log : AxisScale::Linear);
+        // Whether each filter's stated uncertainty holds its error (the error below its 2
+        // sigma). On a log axis, three decades below the highest peak at most: a 2 sigma that
+        // collapses (FastSLAM1's particles all alike, 1e-8 m) runs off the bottom instead of
+        // squashing the other curves.
+        if (!consistency.empty())
+        {
+            const bool log = wideRange(consistency);
+            drawLinePlot(
+                "Error and the filter's 2 sigma per step (mean over seeds), " + d, "step",
+                log ? "position error, 2 sigma [m], log scale" : "position error, 2 sigma [m]",
+                consistency, outDir + "/fig_consistency_" + fileSafe(d) + ".png", 900, 500,
+                AxisScale::Linear, log ? AxisScale::Log : AxisScale::Linear,
+                1e-3 * peaks(consistency).second);
+        }
         drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
                      "filter CPU of a run [s], log scale", "position RMSE [m]",
                      accuracyAgainstCpu(stats[d], methods),

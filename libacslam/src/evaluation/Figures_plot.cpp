@@ -73,7 +73,7 @@ void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const c
 
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
                   const std::vector<Series>& input, const std::string& pngPath, int widthPx,
-                  int heightPx, AxisScale xScale, AxisScale yScale)
+                  int heightPx, AxisScale xScale, AxisScale yScale, double yLogFloor)
 {
     if (widthPx < 200 || heightPx < 150)
         throw std::invalid_argument("drawLinePlot: image below 200 x 150 px");
@@ -87,6 +87,26 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         if (!s.pointLabels.empty() && s.pointLabels.size() != s.mean.size())
             bad("pointLabels and mean differ in size");
     }
+    // Each series' colour and pattern (0 solid, 1 dashed, 2 dotted): by its position, unless
+    // it sets them.
+    const auto colourOf = [&](size_t k)
+    { return seriesColour(input[k].colour >= 0 ? size_t(input[k].colour) : k); };
+    const auto dashOf = [&](size_t k)
+    {
+        const size_t c = input[k].colour >= 0 ? size_t(input[k].colour) : k;
+        switch (input[k].style)
+        {
+            case LineStyle::Solid:
+                return 0;
+            case LineStyle::Dashed:
+                return 1;
+            case LineStyle::Dotted:
+                return 2;
+            case LineStyle::Auto:
+                break;
+        }
+        return c < kSeriesColours ? 0 : c < 2 * kSeriesColours ? 1 : 2;
+    };
     const bool logX = xScale == AxisScale::Log, logY = yScale == AxisScale::Log;
     // The series in plot coordinates: on a log axis the log10 of each value; x <= 0 and a
     // mean <= 0 there are gaps, a band edge <= 0 runs to below the axis (-inf for now).
@@ -127,6 +147,8 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             }
         }
     if (!(x0 <= x1)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    if (logY && yLogFloor > 0 && std::log10(yLogFloor) < y1)  // lower: off the bottom
+        y0 = std::max(y0, std::log10(yLogFloor));
     const double dataY0 = y0, dataY1 = y1;  // for a log axis
     if (logY)                               // band edges <= 0: far below the axis, clipped
         for (auto& s : series)
@@ -196,7 +218,7 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             text += " (" + ascii(s.bandLabel) + ")";
         Row r;
         r.text = text;
-        r.colour = seriesColour(i);
+        r.colour = colourOf(i);
         r.series = i;
         rows.push_back(r);
     }
@@ -255,6 +277,8 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         Series b;
         b.label = s.label;
         b.bandLabel = s.bandLabel;
+        b.colour = s.colour;
+        b.style = s.style;
         for (size_t first = 0; first < s.mean.size(); first += per)
         {
             double sx = 0, sy = 0, lo = nan, hi = nan;
@@ -299,7 +323,7 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         for (const auto& [b, e] : l.curve) l.points += e - b;
         l.isolated = !l.curve.empty() && l.points == l.curve.size();
         l.marked = l.points <= 30;
-        l.dash = k < kSeriesColours ? 0 : k < 2 * kSeriesColours ? 1 : 2;
+        l.dash = dashOf(k);
         if (!s.low.empty())
         {
             l.band = runs(s.mean.size(),
@@ -410,11 +434,10 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             for (size_t i = b; i < e; i++) poly.push_back(at(xOf(s, i), s.high[i]));
             for (size_t i = e; i-- > b;) poly.push_back(at(xOf(s, i), s.low[i]));
             if (e - b == 1)  // a band of one point between gaps: a line
-                cv::line(overlay, poly[0], poly[1], bgr(seriesColour(k)), lineW, cv::LINE_AA,
-                         kShift);
+                cv::line(overlay, poly[0], poly[1], bgr(colourOf(k)), lineW, cv::LINE_AA, kShift);
             else
-                cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly},
-                             bgr(seriesColour(k)), cv::LINE_AA, kShift);
+                cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly}, bgr(colourOf(k)),
+                             cv::LINE_AA, kShift);
             any = true;
         }
         if (any) cv::addWeighted(overlay, bandAlpha, roi, 1 - bandAlpha, 0, roi);
@@ -423,7 +446,7 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
     {
         const Series& s = series[k];
         const Look& l = looks[k];
-        const cv::Scalar c = bgr(seriesColour(k));
+        const cv::Scalar c = bgr(colourOf(k));
         const int w = lineW;
         for (const auto& [b, e] : l.curve)
         {
@@ -477,8 +500,7 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             if (x + ts.width > plotW - 2) x = at - gap - ts.width;
             const double y = py(s.mean[i]) - top - gap;
             smallFont.put(roi, t, int(std::lround(x)),
-                          int(std::lround(std::max(y, double(ts.height + 2)))),
-                          bgr(seriesColour(k)));
+                          int(std::lround(std::max(y, double(ts.height + 2)))), bgr(colourOf(k)));
         }
     }
 

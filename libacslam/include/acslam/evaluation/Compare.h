@@ -89,9 +89,12 @@ std::string runComparison(const CompareOptions& options, const Shard& shard,
                           bool resume = true);
 
 /** Rebuilds table_localization.{md,csv}, table_runtime.{md,csv} and the figures in `outDir`
- * (fig2_DATASET_METHOD.png, fig3_error_vs_step_DATASET.png, fig_particles_DATASET.png)
- * from the runs.csv, steps.csv and maps/ of `inputDirs` (one or many shards). A run (dataset,
- * method, seed) found twice is an error. Returns the localization table as Markdown. */
+ * (fig2_DATASET_METHOD.png, fig3_error_vs_step_DATASET.png, fig_particles_DATASET.png,
+ * fig_accuracy_cpu_DATASET.png, and fig_consistency_DATASET.png when a method has a
+ * covariance) from the runs.csv, steps.csv and maps/ of `inputDirs` (one or many shards). A
+ * run (dataset, method, seed) found twice is an error; a steps.csv without the column
+ * position_2sigma_m (an older version's) reads as NaN there. Returns the localization table as
+ * Markdown. */
 std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
                          const std::string& reference);
 

@@ -41,8 +41,8 @@ inline constexpr Rgb kLoopClosure{255, 127, 14};       //!< orange diamond
 }  // namespace colours
 
 /** The colour of series `i` in drawLinePlot: the 10 distinct colours of Tableau 10, then
- * they repeat (drawLinePlot draws series 10 to 19 dashed, 20 on dotted, so that no two look
- * alike). */
+ * they repeat (drawLinePlot draws colours 10 to 19 dashed, 20 on dotted, so that no two look
+ * alike, unless a series sets its LineStyle). */
 Rgb seriesColour(size_t i);
 
 /** Colours seriesColour() gives before it repeats. */
@@ -133,6 +133,15 @@ MapView mapView(const MapFigure& f, int widthPx = 900);
  * naming the file if it cannot be written (folders are not created). */
 void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx = 900);
 
+/** The pattern of a line plot's curve. */
+enum class LineStyle
+{
+    Auto,  //!< by its colour index: solid, 10 to 19 dashed, from 20 on dotted
+    Solid,
+    Dashed,
+    Dotted
+};
+
 /** One curve of a line plot, e.g. a method's mean over seeds per step with a band. */
 struct Series
 {
@@ -148,6 +157,10 @@ struct Series
     /** Text beside each point (same size as mean, "" for none), e.g. the particle count N of
      * each point of an accuracy-against-CPU curve; or empty: none. */
     std::vector<std::string> pointLabels;
+    /** Its colour, seriesColour(colour); or -1: its position among the series (the default),
+     * e.g. two series of one method (its error and its 2 sigma) in the same colour. */
+    int colour = -1;
+    LineStyle style = LineStyle::Auto;  //!< its curve's (and legend swatch's) pattern
 };
 
 /** How an axis maps values to positions. */
@@ -190,14 +203,19 @@ AxisTicks logAxisTicks(double lo, double hi, int target = 6);
  * binned, about three pixel columns per bin of equal counts of consecutive points: each
  * bin's mean, with the lowest and highest of its band (without a band: of its points) shaded
  * ("min..max per 3 pixel columns"), so that a series that jumps from step to step stays a
- * line instead of filling an area. Series 10 to 19 are dashed, from 20 on dotted (the
+ * line instead of filling an area. Series i is drawn in seriesColour(i) unless its `colour`
+ * says otherwise; with LineStyle::Auto, colours 10 to 19 are dashed, from 20 on dotted (the
  * colours repeat).
+ *
+ * A log y axis with `yLogFloor` > 0 goes no lower than it (when the data reach above it):
+ * curves and bands below it run off the bottom of the plot frame, e.g. a filter's 2 sigma
+ * collapsing to 1e-8 m, which would otherwise squash every other curve into one decade.
  *
  * Throws std::invalid_argument when a series' sizes disagree and std::runtime_error naming
  * the file if it cannot be written. */
 void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
                   const std::vector<Series>& series, const std::string& pngPath, int widthPx = 900,
                   int heightPx = 500, AxisScale xScale = AxisScale::Linear,
-                  AxisScale yScale = AxisScale::Linear);
+                  AxisScale yScale = AxisScale::Linear, double yLogFloor = 0);
 
 }  // namespace acslam
