@@ -5,13 +5,14 @@
 # above every table. Sections that run on the real data import it first when it is missing
 # (bash scripts/import-datasets.sh, from ../shared/datasets).
 # Usage: bash scripts/readme-tables.sh [--quick | SECTION...]
-#   no argument: every section (the long ones are datasets, maps, closure, cpu and bench);
+#   no argument: every section (the long ones are datasets, maps, closure, consistency, cpu and
+#   bench);
 #   --quick: kf-slam and compare-kf-slam, the tables on MRPT's kf-slam_demo (no imports).
 # Sections: kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter
-#           datasets ids phases mrclam-gaps soak bench maps closure cpu calibration
+#           datasets ids phases mrclam-gaps soak bench maps closure consistency cpu calibration
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ALL="kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter datasets ids phases mrclam-gaps soak bench maps closure cpu calibration"
+ALL="kf-slam compare-paper compare-kf-slam compare-mrclam compare-vp clutter datasets ids phases mrclam-gaps soak bench maps closure consistency cpu calibration"
 NODATA="kf-slam compare-paper compare-kf-slam clutter phases soak calibration"  # no import needed
 [ "${1:-}" = --quick ] && set -- kf-slam compare-kf-slam
 for s in "$@"; do
@@ -133,6 +134,28 @@ if run closure; then
   table closure-ids bash scripts/seed-table.sh -t closure-ids -a "FastSLAM2 ACSLAM" \
     -s "FastSLAM.use_landmark_ids true" $IDS
   table closure-soak "$CLI" soak --ini ini/soak.ini --steps 200000 --report-every 20000
+fi
+if run consistency; then
+  # Honest uncertainty (issue 23): before (no drift covariance, the best particle), each
+  # candidate alone, and the defaults (drift covariance, weighted mean), FastSLAM 2.0 and ACSLAM
+  # on every dataset; MRPT's EKF-SLAM beside them (not on Victoria Park: 40 minutes).
+  ALL="ini/ACSLAM-kf-slam-demo.ini $SIM $MRCLAM ini/victoria-park.ini"
+  NODRIFT="FastSLAM.drift_covariance false"
+  PF="FastSLAM2 ACSLAM"
+  table consistency-before bash scripts/seed-table.sh -t consistency-before -a "$PF" \
+    -s "$NODRIFT" -s "SLAM_App.estimate BestParticle" $ALL
+  table consistency-mean bash scripts/seed-table.sh -t consistency-mean -a "$PF" -s "$NODRIFT" $ALL
+  table consistency-pow01 bash scripts/seed-table.sh -t consistency-pow01 -a "$PF" -s "$NODRIFT" \
+    -s "PF_options.powFactor 0.1" $ALL
+  for f in 0.5 0.95; do
+    table consistency-tempering-$f bash scripts/seed-table.sh -t consistency-tempering-$f -a "$PF" \
+      -s "$NODRIFT" -s "FastSLAM.tempering_ess_floor $f" $ALL
+  done
+  table consistency-carry bash scripts/seed-table.sh -t consistency-carry -a "ACSLAM CESLAM" \
+    -s "FastSLAM.carry_pose_covariance true" $ALL
+  table consistency-default bash scripts/seed-table.sh -t consistency-default -a "$PF" $ALL
+  table consistency-ekf bash scripts/seed-table.sh -t consistency-ekf -a MRPT_EKF \
+    ini/ACSLAM-kf-slam-demo.ini $SIM $MRCLAM
 fi
 if run cpu; then
   # Accuracy against CPU (issue 13): FastSLAM 2.0 at 5..100 particles, the presets, KLD.
