@@ -172,3 +172,33 @@ TEST_CASE("paper world: the drift covariance keeps every estimate and holds the 
         }
     }
 }
+
+TEST_CASE("paper world: adaptive tempering lowers the exponent on some steps, keeps lineages",
+          "[consistency][slam]")
+{
+    const Rawlog log = readRawlog(std::string(ACSLAM_SOURCE_DIR) + "/datasets/paper-world.rawlog");
+    SlamConfig c;
+    c.slam.algorithm = Algorithm::FastSLAM2;
+    c.run.random_seed = 1;
+    const auto meanDepth = [](const SlamResult& r)
+    {
+        double sum = 0;
+        for (const StepRecord& s : r.steps) sum += static_cast<double>(*s.ancestor_depth);
+        return sum / static_cast<double>(r.steps.size());
+    };
+    const SlamResult plain = runSlam(c, log, {});
+    for (const StepRecord& s : plain.steps) CHECK(*s.weight_exponent == 1.0);
+    c.slam.tempering_ess_floor = 0.95;
+    const SlamResult tempered = runSlam(c, log, {});
+    size_t lowered = 0;
+    for (const StepRecord& s : tempered.steps)
+    {
+        CHECK(*s.weight_exponent > 0);
+        CHECK(*s.weight_exponent <= 1.0);
+        lowered += *s.weight_exponent < 1.0;
+    }
+    INFO("steps tempered " << lowered << ", mean ancestor depth " << meanDepth(plain) << " -> "
+                           << meanDepth(tempered));
+    CHECK(lowered > 10);
+    CHECK(meanDepth(tempered) > 1.5 * meanDepth(plain));
+}
