@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace acslam
 {
@@ -21,7 +22,12 @@ Matrix3 predictDrift(const Matrix3& D, const TPose2D& pose, const TPose2D& u, co
 void anchorLandmark(Landmark& lm, const TPose2D& x, const Matrix3& C)
 {
     if (!C.allFinite()) return;
-    const auto f = [](double v) { return static_cast<float>(v); };
+    // Clamped: a double beyond float's range (absurd odometry) must not overflow the cast.
+    const auto f = [](double v)
+    {
+        constexpr double kMax = std::numeric_limits<float>::max();
+        return static_cast<float>(std::clamp(v, -kMax, kMax));
+    };
     lm.drift = {f(x.x),     f(x.y),     f(C(0, 0)), f(C(0, 1)),
                 f(C(0, 2)), f(C(1, 1)), f(C(1, 2)), f(C(2, 2))};
 }
