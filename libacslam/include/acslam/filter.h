@@ -6,15 +6,15 @@
  */
 #pragma once
 
+#include <acslam/filter/Drift.h>
 #include <acslam/filter/FastSlamPdf.h>
+#include <acslam/filter/Genealogy.h>
 #include <acslam/filter/JointCompatibility.h>
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
 #include <acslam/filter/MotionModel.h>
-#include <acslam/filter/Drift.h>
-#include <acslam/filter/Genealogy.h>
 #include <acslam/filter/Resampling.h>
-#include <acslam/filter/Tempering.h>
 #include <acslam/filter/SharedLandmarkMap.h>
 #include <acslam/filter/SharedPath.h>
+#include <acslam/filter/Tempering.h>
 #include <acslam/filter/range_bearing.h>

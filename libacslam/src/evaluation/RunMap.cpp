@@ -103,11 +103,12 @@ MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::strin
         assemble({r.steps, r.groundTruth, r.trueLandmarks, r.finalParticles, r.landmarks, r.note},
                  in, title);
     // What the estimated path is, by method.
-    f.estimatedPathLabel =
-        r.config.run.method == Method::MRPT_EKF               ? "estimated path (EKF mean)"
-        : r.config.run.method == Method::MRPT_RBPF            ? "estimated path (weighted mean)"
-        : r.config.effectiveEstimate() == PoseEstimate::WeightedMean ? "estimated path (weighted mean)"
-                                                              : "estimated path (best particle)";
+    f.estimatedPathLabel = r.config.run.method == Method::MRPT_EKF ? "estimated path (EKF mean)"
+                           : r.config.run.method == Method::MRPT_RBPF
+                               ? "estimated path (weighted mean)"
+                           : r.config.effectiveEstimate() == PoseEstimate::WeightedMean
+                               ? "estimated path (weighted mean)"
+                               : "estimated path (best particle)";
     return f;
 }
 
