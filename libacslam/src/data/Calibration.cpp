@@ -20,16 +20,6 @@ namespace acslam
 {
 namespace detail::calibration
 {
-double medianOf(std::vector<double>& v)
-{
-    if (v.empty()) return kNaN;
-    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    double m = *mid;
-    if (v.size() % 2 == 0) m = (m + *std::max_element(v.begin(), mid)) / 2;
-    return m;
-}
-
 void requireOption(bool ok, const std::string& what)
 {
     if (!ok) throw std::invalid_argument(what);

@@ -20,6 +20,7 @@
 
 #include "detail/cpu_time.h"
 #include "detail/errors.h"
+#include "detail/median.h"
 
 namespace acslam
 {
@@ -303,16 +304,14 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
         }
         if (rec.pose_cov)
         {
-            const double nees = hasYaw ? poseNees(rec.pose, g, *rec.pose_cov)
-                                       : positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y},
-                                                      rec.pose_cov->topLeftCorner<2, 2>());
-            if (std::isfinite(nees)) rec.nees = nees, sumNees += nees, neesSteps++;
             const Matrix2 P = rec.pose_cov->topLeftCorner<2, 2>();
-            const double positionNees2 = positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y}, P);
-            if (std::isfinite(positionNees2))
+            const double posNees = positionNees({rec.pose.x, rec.pose.y}, {g.x, g.y}, P);
+            const double nees = hasYaw ? poseNees(rec.pose, g, *rec.pose_cov) : posNees;
+            if (std::isfinite(nees)) rec.nees = nees, sumNees += nees, neesSteps++;
+            if (std::isfinite(posNees))
             {
                 constexpr double kChi2Dof2P95 = 5.991464547107979;
-                covered += positionNees2 <= kChi2Dof2P95;
+                covered += posNees <= kChi2Dof2P95;
                 errorOverStd.push_back(*rec.position_error_m / std::sqrt(P.trace()));
             }
         }
@@ -331,16 +330,7 @@ void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
     r.position_coverage_95 = errorOverStd.empty() ? kNaN
                                                   : static_cast<double>(covered) /
                                                         static_cast<double>(errorOverStd.size());
-    r.median_error_over_std = kNaN;
-    if (!errorOverStd.empty())
-    {
-        const auto mid =
-            errorOverStd.begin() + static_cast<std::ptrdiff_t>(errorOverStd.size() / 2);
-        std::nth_element(errorOverStd.begin(), mid, errorOverStd.end());
-        r.median_error_over_std = *mid;
-        if (errorOverStd.size() % 2 == 0)
-            r.median_error_over_std = 0.5 * (*mid + *std::max_element(errorOverStd.begin(), mid));
-    }
+    r.median_error_over_std = detail::medianOf(errorOverStd);
 }
 
 RunInputs loadRunInputs(const SlamConfig& config)

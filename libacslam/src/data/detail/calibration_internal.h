@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file calibration_internal.h
- * @brief What the calibrations of Calibration.h share (Calibration.cpp defines it): the median,
- * option checks, and the numbers and Markdown tables of toMarkdown(). Private to data/.
+ * @brief What the calibrations of Calibration.h share (Calibration.cpp defines it): the median
+ * (detail/median.h), option checks, and the numbers and Markdown tables of toMarkdown(). Private to
+ * data/.
  */
 #pragma once
 
@@ -10,12 +11,13 @@
 #include <utility>
 #include <vector>
 
+#include "detail/median.h"
+
 namespace acslam::detail::calibration
 {
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/** Median of `v` (mean of the middle two for an even count); reorders v. */
-double medianOf(std::vector<double>& v);
+using acslam::detail::medianOf;  // detail/median.h
 
 /** Throws std::invalid_argument(what) unless ok. */
 void requireOption(bool ok, const std::string& what);
