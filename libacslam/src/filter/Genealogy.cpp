@@ -17,12 +17,12 @@ void Genealogy::resampled(size_t step, const std::vector<size_t>& parents)
 
 size_t Genealogy::commonAncestorDepth(size_t step, size_t particles) const
 {
+    if (particles <= 1) return 0;  // one particle is its own ancestor
     // The distinct ancestors of today's particles, traced back one resampling at a time.
     m_lineages.resize(particles);
     for (size_t i = 0; i < particles; i++) m_lineages[i] = static_cast<uint32_t>(i);
     for (auto it = m_events.rbegin(); it != m_events.rend(); ++it)
     {
-        if (m_lineages.size() <= 1) break;
         m_next.clear();
         for (const uint32_t i : m_lineages)
             if (i < it->parents.size()) m_next.push_back(it->parents[i]);
@@ -32,7 +32,6 @@ size_t Genealogy::commonAncestorDepth(size_t step, size_t particles) const
         // One lineage left: the ancestor is the parent, a particle of the step before.
         if (m_lineages.size() <= 1) return step + 1 - it->step;
     }
-    if (m_lineages.size() <= 1) return 0;  // one particle, never resampled into one
     if (m_events.size() == kMaxEvents) return step + 1 - m_events.front().step;
     return step + 1;
 }

@@ -26,8 +26,8 @@ public:
     void resampled(size_t step, const std::vector<size_t>& parents);
     /** After step `step` (0-based) with `particles` particles: how many steps back their most
      * recent common ancestor lies (1: all are copies of one particle of the last step; step + 1:
-     * none but the initial state, when every particle was the same). Where the kept resamplings
-     * do not reach it, the depth to the oldest kept one (a lower bound). */
+     * none but the initial state, when every particle was the same; one particle: 0). Where the
+     * kept resamplings do not reach it, the depth to the oldest kept one (a lower bound). */
     size_t commonAncestorDepth(size_t step, size_t particles) const;
 
 private:
