@@ -2,7 +2,8 @@
 # The run set that a refactor must leave byte-identical: `run --dump-defaults`, `simulate` of
 # paper-world, and `run` on paper-world, long-loop and Victoria Park with each of the four
 # algorithms, at the defaults and under `preset = Paper`, seed 1. Writes each output into DIR with
-# the CPU-time fields removed (they are the one thing that differs between two runs of one binary).
+# the CPU-time fields removed (they are the one thing that differs between two runs of one binary)
+# and the checkout's path written REPO (so that two checkouts compare).
 # Usage: ACSLAM_CLI=path/to/acslam-cli bash scripts/runset.sh DIR   (after scripts/setup.sh and,
 #        for Victoria Park, scripts/import-datasets.sh; missing datasets are named and skipped)
 #        then: diff -r DIR_BEFORE DIR_AFTER
@@ -21,6 +22,8 @@ strip() {
       "$d/steps.csv" >"$d/steps.csv.t" && mv "$d/steps.csv.t" "$d/steps.csv"
   fi
   rm -f "$d"/*.png "$d"/*.3Dscene  # pictures: derived from the files kept
+  # the checkout's own path, which the config and metrics name
+  find "$d" -maxdepth 1 -type f -exec sed -i "s|$PWD/|REPO/|g" {} +
 }
 "$CLI" run --dump-defaults >"$out/defaults.ini"
 "$CLI" simulate --ini ini/paper-world.ini --out "$out/sim/pw" >/dev/null
