@@ -2,7 +2,7 @@
 # The run set that a refactor must leave byte-identical: `run --dump-defaults`, `simulate` of
 # paper-world, and `run` on paper-world, long-loop and Victoria Park with each of the four
 # algorithms, at the defaults and under `preset = Paper`, seed 1. Writes each output into DIR with
-# the CPU-time fields removed (they are the one thing that differs between two runs of one binary)
+# the CPU-time and memory fields removed (what differs between two runs of one binary)
 # and the checkout's path written REPO (so that two checkouts compare).
 # Usage: ACSLAM_CLI=path/to/acslam-cli bash scripts/runset.sh DIR   (after scripts/setup.sh and,
 #        for Victoria Park, scripts/import-datasets.sh; missing datasets are named and skipped)
@@ -12,10 +12,10 @@ cd "$(dirname "$0")/.."
 CLI=${ACSLAM_CLI:-build/apps/acslam-cli/acslam-cli}
 out=${1:?usage: runset.sh DIR}
 mkdir -p "$out"
-# metrics.json: drop keys naming cpu; steps.csv: drop the cpu_s column.
+# metrics.json: drop keys naming cpu or memory; steps.csv: drop the cpu_s column.
 strip() {
   local d=$1
-  [ -f "$d/metrics.json" ] && grep -v -i '"[a-z_]*cpu[a-z_]*"' "$d/metrics.json" >"$d/metrics.json.t" &&
+  [ -f "$d/metrics.json" ] && grep -v -i -E '"[a-z_]*(cpu|memory)[a-z_]*"' "$d/metrics.json" >"$d/metrics.json.t" &&
     mv "$d/metrics.json.t" "$d/metrics.json"
   if [ -f "$d/steps.csv" ]; then
     awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="cpu_s") c=i} {s=""; for(i=1;i<=NF;i++) if(i!=c) s=s (s==""?"":",") $i; print s}' \
