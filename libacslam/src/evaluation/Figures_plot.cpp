@@ -14,6 +14,9 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "evaluation/detail/figures_internal.h"
 
@@ -23,8 +26,10 @@ using namespace detail::figures;  // the canvas: figures_internal.h
 
 namespace
 {
-/** Draws `pts` (drawing coordinates) as a polyline of width t: solid (dash 0), dashed (1) or
- * dotted (2), the pattern carried along the whole line. */
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+/** A band edge <= 0 on a log axis, for now: below the axis. */
+constexpr double kBelow = -std::numeric_limits<double>::infinity();
+
 /** An axis over the log10 values [lo, hi]: ticks at the decades (and between them) of
  * logAxisTicks, labelled in the quantity. */
 Axis logAxis(double lo, double hi, int target)
@@ -38,6 +43,8 @@ Axis logAxis(double lo, double hi, int target)
     return a;
 }
 
+/** Draws `pts` (drawing coordinates) as a polyline of width t: solid (dash 0), dashed (1) or
+ * dotted (2), the pattern carried along the whole line. */
 void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& c, int t,
                         int dash, double sc)
 {
@@ -69,11 +76,9 @@ void drawStyledPolyline(cv::Mat& img, const std::vector<cv::Point>& pts, const c
         }
     }
 }
-}  // namespace
 
-void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
-                  const std::vector<Series>& input, const std::string& pngPath, int widthPx,
-                  int heightPx, AxisScale xScale, AxisScale yScale, double yLogFloor)
+/** Throws std::invalid_argument when the image is too small or a series' sizes disagree. */
+void checkPlotInput(const std::vector<Series>& input, int widthPx, int heightPx)
 {
     if (widthPx < 200 || heightPx < 150)
         throw std::invalid_argument("drawLinePlot: image below 200 x 150 px");
@@ -87,14 +92,87 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
         if (!s.pointLabels.empty() && s.pointLabels.size() != s.mean.size())
             bad("pointLabels and mean differ in size");
     }
-    // Each series' colour and pattern (0 solid, 1 dashed, 2 dotted): by its position, unless
-    // it sets them.
-    const auto colourOf = [&](size_t k)
-    { return seriesColour(input[k].colour >= 0 ? size_t(input[k].colour) : k); };
-    const auto dashOf = [&](size_t k)
+}
+
+/** One row of the legend: a series' label and swatch, or the band note. */
+struct LegendRow
+{
+    std::string text;
+    Rgb colour;
+    bool line = false, band = false, marker = false, bar = false;
+    int dash = 0;
+    size_t series = SIZE_MAX;  //!< the series it names; SIZE_MAX: the band note
+};
+
+/** How a series is drawn: its runs of finite points; isolated points are markers with their
+ * band as an error bar; a series of few points marks every point. */
+struct Look
+{
+    std::vector<std::pair<size_t, size_t>> curve, band;
+    size_t points = 0;
+    bool marked = false, isolated = false, barred = false;
+    int dash = 0;
+};
+
+/** A line plot being drawn (drawLinePlot): the series in plot coordinates, the sizes, axes,
+ * legend and canvas, each step of the drawing a method. */
+class LinePlot
+{
+public:
+    LinePlot(std::string title, std::string xLabel, std::string yLabel,
+             const std::vector<Series>& input, int widthPx, int heightPx, AxisScale xScale,
+             AxisScale yScale, double yLogFloor)
+        : title_(std::move(title)),
+          xLabel_(std::move(xLabel)),
+          yLabel_(std::move(yLabel)),
+          series_(input),
+          widthPx_(widthPx),
+          heightPx_(heightPx),
+          logX_(xScale == AxisScale::Log),
+          logY_(yScale == AxisScale::Log),
+          yLogFloor_(yLogFloor)
     {
-        const size_t c = input[k].colour >= 0 ? size_t(input[k].colour) : k;
-        switch (input[k].style)
+    }
+
+    /** The whole plot, as drawLinePlot documents it. */
+    cv::Mat draw()
+    {
+        toPlotCoordinates();
+        findDataRanges();
+        markDenseSeries();
+        chooseSizes();
+        startLegend();
+        layOutAxes();
+        img_ = cv::Mat(heightPx_, widthPx_, CV_8UC3, kWhite);
+        binDenseSeries();
+        chooseLooks();
+        finishLegend();
+        drawGrid();
+        dodgeIsolatedPoints();
+        cv::Mat roi = img_(cv::Rect(left_, top_, plotW_, plotH_));
+        drawBands(roi);
+        for (size_t k = 0; k < series_.size(); k++) drawSeries(roi, k);
+        drawPointLabels(roi);
+        drawFrameAndTicks();
+        drawAxisLabels();
+        drawLegend();
+        titleFont_.put(img_, titleFont_.fit(ascii(title_), widthPx_ - 2 * margin_), margin_,
+                       titleH_ - margin_ - 2);
+        return img_;
+    }
+
+private:
+    /** Series k's colour: by its position, unless it sets one. */
+    Rgb colourOf(size_t k) const
+    {
+        return seriesColour(series_[k].colour >= 0 ? size_t(series_[k].colour) : k);
+    }
+
+    /** Series k's pattern (0 solid, 1 dashed, 2 dotted): by its colour, unless it sets one. */
+    int dashOf(size_t k) const
+    {
+        const size_t c = series_[k].colour >= 0 ? size_t(series_[k].colour) : k;
+        switch (series_[k].style)
         {
             case LineStyle::Solid:
                 return 0;
@@ -106,273 +184,288 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
                 break;
         }
         return c < kSeriesColours ? 0 : c < 2 * kSeriesColours ? 1 : 2;
-    };
-    const bool logX = xScale == AxisScale::Log, logY = yScale == AxisScale::Log;
-    // The series in plot coordinates: on a log axis the log10 of each value; x <= 0 and a
-    // mean <= 0 there are gaps, a band edge <= 0 runs to below the axis (-inf for now).
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    const double below = -std::numeric_limits<double>::infinity();
-    std::vector<Series> series = input;
-    for (auto& s : series)
-    {
-        if (logX)
-        {
-            if (s.x.empty())
-                for (size_t i = 0; i < s.mean.size(); i++) s.x.push_back(double(i));
-            for (double& x : s.x) x = x > 0 ? std::log10(x) : nan;
-        }
-        if (logY)
-        {
-            for (double& v : s.mean) v = v > 0 ? std::log10(v) : nan;
-            for (auto* edge : {&s.low, &s.high})
-                for (double& v : *edge) v = v > 0 ? std::log10(v) : v <= 0 ? below : nan;
-        }
     }
-    const auto xOf = [&](const Series& s, size_t i) { return s.x.empty() ? double(i) : s.x[i]; };
 
-    // Data ranges.
-    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    for (const auto& s : series)
-        for (size_t i = 0; i < s.mean.size(); i++)
+    static double xOf(const Series& s, size_t i) { return s.x.empty() ? double(i) : s.x[i]; }
+    double px(double x) const { return left_ + (x - xa_.lo) / (xa_.hi - xa_.lo) * plotW_; }
+    double py(double y) const { return bottom_ - (y - ya_.lo) / (ya_.hi - ya_.lo) * plotH_; }
+    /** (x, y) in drawing coordinates of the plot area. */
+    cv::Point inArea(double x, double y) const { return fixedPoint(px(x) - left_, py(y) - top_); }
+    /** How far point i of series k is moved sideways [px] (dodgeIsolatedPoints). */
+    double shifted(size_t k, size_t i) const
+    {
+        const auto it = dodge_.find({k, i});
+        return it == dodge_.end() ? 0.0 : it->second;
+    }
+
+    /** On a log axis the log10 of each value: x <= 0 and a mean <= 0 there are gaps, a band
+     * edge <= 0 runs to below the axis (kBelow for now). */
+    void toPlotCoordinates()
+    {
+        for (auto& s : series_)
         {
-            const double x = xOf(s, i);
-            if (!std::isfinite(x)) continue;
-            for (const auto* ys : {&s.mean, &s.low, &s.high})
+            if (logX_)
             {
-                if (ys->empty() || !std::isfinite((*ys)[i])) continue;
-                x0 = std::min(x0, x);
-                x1 = std::max(x1, x);
-                y0 = std::min(y0, (*ys)[i]);
-                y1 = std::max(y1, (*ys)[i]);
+                if (s.x.empty())
+                    for (size_t i = 0; i < s.mean.size(); i++) s.x.push_back(double(i));
+                for (double& x : s.x) x = x > 0 ? std::log10(x) : kNan;
+            }
+            if (logY_)
+            {
+                for (double& v : s.mean) v = v > 0 ? std::log10(v) : kNan;
+                for (auto* edge : {&s.low, &s.high})
+                    for (double& v : *edge) v = v > 0 ? std::log10(v) : v <= 0 ? kBelow : kNan;
             }
         }
-    if (!(x0 <= x1)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-    if (logY && yLogFloor > 0 && std::log10(yLogFloor) < y1)  // lower: off the bottom
-        y0 = std::max(y0, std::log10(yLogFloor));
-    const double dataY0 = y0, dataY1 = y1;  // for a log axis
-    if (logY)                               // band edges <= 0: far below the axis, clipped
-        for (auto& s : series)
-            for (auto* edge : {&s.low, &s.high})
-                for (double& v : *edge)
-                    if (v == below) v = y0 - 10;
-    const bool fromZero = !logY && y0 >= 0 && y0 < 0.5 * y1;
-    if (fromZero) y0 = 0;
-    const double pad = 0.04 * (y1 - y0);
-    y1 += pad;
-    if (!fromZero) y0 -= pad;
-
-    // Series of more points than half the image is wide: drawn binned by pixel column (see
-    // below); one without a band gets the range of each bin as its band.
-    std::vector<bool> dense(series.size(), false);
-    for (size_t k = 0; k < series.size(); k++)
-    {
-        Series& s = series[k];
-        size_t n = 0;
-        for (size_t i = 0; i < s.mean.size(); i++)
-            n += std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]);
-        dense[k] = n > size_t(widthPx / 2);
-        if (dense[k] && s.low.empty())
-        {
-            s.low = s.high = s.mean;
-            s.bandLabel = "min..max per 3 pixel columns";
-        }
     }
 
-    // Fonts and sizes [px].
-    const double sc = std::clamp(std::min(widthPx / 900.0, heightPx / 500.0), 0.5, 3.0);
-    const int margin = int(std::lround(12 * sc));
-    const int tickLen = int(std::lround(5 * sc));
-    const Font titleFont{kTitleFont, 0.65 * sc, 1};
-    const Font font{kFont, 0.45 * sc, 1};
-    const Font smallFont{kFont, 0.38 * sc, 1};
-    const Font labelFont{kFont, 0.5 * sc, 1};
-    const int textH = font.size("0").height;
-    const int labelH = labelFont.size("Ag").height + labelFont.size("Ag").height / 2;
-    const int lineW = std::max(1, int(std::lround(2 * sc)));
-    const double markerR = 3.5 * sc, isolatedR = 4.5 * sc;
-
-    // Legend rows: one per labelled series, plus the band note when common to all bands.
-    std::string commonBand;
-    bool bandsAgree = true;
-    for (const auto& s : series)
+    /** The data's ranges, y from 0 or padded; band edges below a log axis moved far below. */
+    void findDataRanges()
     {
-        if (s.low.empty()) continue;
-        if (commonBand.empty()) commonBand = s.bandLabel;
-        bandsAgree = bandsAgree && s.bandLabel == commonBand;
-    }
-    struct Row
-    {
-        std::string text;
-        Rgb colour;
-        bool line = false, band = false, marker = false, bar = false;
-        int dash = 0;
-        size_t series = SIZE_MAX;  //!< the series it names; SIZE_MAX: the band note
-    };
-    std::vector<Row> rows;
-    for (size_t i = 0; i < series.size(); i++)
-    {
-        const Series& s = series[i];
-        if (s.label.empty()) continue;
-        std::string text = ascii(s.label);
-        if (!bandsAgree && !s.low.empty() && !s.bandLabel.empty())
-            text += " (" + ascii(s.bandLabel) + ")";
-        Row r;
-        r.text = text;
-        r.colour = colourOf(i);
-        r.series = i;
-        rows.push_back(r);
-    }
-    if (bandsAgree && !commonBand.empty())  // its text once the looks are known, below
-    {
-        Row r;
-        r.text = "shaded and bars: " + ascii(commonBand);  // the longest it can be
-        r.colour = Rgb{120, 120, 120};
-        rows.push_back(r);
-    }
-    const int swatch = int(std::lround(30 * sc));
-    const int rowH = int(std::lround(22 * sc));
-    int legendW = 0;
-    if (!rows.empty())
-    {
-        int tw = 0;
-        for (const auto& r : rows) tw = std::max(tw, font.size(r.text).width);
-        const int maxText = int(0.4 * widthPx) - swatch - 3 * margin;
-        tw = std::min(tw, maxText);
-        for (auto& r : rows) r.text = font.fit(r.text, maxText);
-        legendW = swatch + tw + 3 * margin;
-    }
-
-    // Plot area: y axis first (its labels set the left margin), then x.
-    const int titleH = titleFont.size("Ag").height + 2 * margin;
-    const int top = titleH;
-    const int bottom = heightPx - margin - labelH - textH - 2 * tickLen;
-    const int plotH = bottom - top;
-    if (plotH < 40) throw std::invalid_argument("drawLinePlot: image too short");
-    const int yTarget = std::max(2, plotH / int(55 * sc));
-    const Axis ya = logY ? logAxis(dataY0, dataY1, yTarget) : makeAxis(y0, y1, yTarget, true);
-    int yTickW = 0;
-    for (const auto& l : ya.labels) yTickW = std::max(yTickW, font.size(l).width);
-    const int left = margin + (yLabel.empty() ? 0 : labelH) + yTickW + 2 * tickLen;
-    const int right = widthPx - margin - (legendW > 0 ? legendW + margin : 0);
-    const int plotW = right - left;
-    if (plotW < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
-    const int xTarget = std::max(2, plotW / int(90 * sc));
-    const Axis xa = logX ? logAxis(x0, x1, xTarget) : makeAxis(x0, x1, xTarget, false);
-
-    cv::Mat img(heightPx, widthPx, CV_8UC3, kWhite);
-    const cv::Rect area(left, top, plotW, plotH);
-    const auto px = [&](double x) { return left + (x - xa.lo) / (xa.hi - xa.lo) * plotW; };
-    const auto py = [&](double y) { return bottom - (y - ya.lo) / (ya.hi - ya.lo) * plotH; };
-
-    // Dense series binned: runs of k consecutive entries (k = 3 x entries / plot width,
-    // rounded up: about three pixel columns each), each drawn at the mean of its points, with
-    // its lowest and highest band edge (or point) as the band. The mean of a bin of k steps
-    // that jump between two values wanders by 1/k of their difference: a line, not an area.
-    for (size_t k = 0; k < series.size(); k++)
-    {
-        if (!dense[k]) continue;
-        Series& s = series[k];
-        const size_t per =
-            std::max<size_t>(2, (3 * s.mean.size() + size_t(plotW) - 1) / size_t(plotW));
-        Series b;
-        b.label = s.label;
-        b.bandLabel = s.bandLabel;
-        b.colour = s.colour;
-        b.style = s.style;
-        for (size_t first = 0; first < s.mean.size(); first += per)
-        {
-            double sx = 0, sy = 0, lo = nan, hi = nan;
-            size_t n = 0;
-            for (size_t i = first; i < std::min(s.mean.size(), first + per); i++)
+        x0_ = std::numeric_limits<double>::infinity(), x1_ = -x0_, y0_ = x0_, y1_ = -x0_;
+        for (const auto& s : series_)
+            for (size_t i = 0; i < s.mean.size(); i++)
             {
                 const double x = xOf(s, i);
                 if (!std::isfinite(x)) continue;
-                if (std::isfinite(s.mean[i])) sx += x, sy += s.mean[i], n++;
-                if (std::isfinite(s.low[i]) && std::isfinite(s.high[i]))
+                for (const auto* ys : {&s.mean, &s.low, &s.high})
                 {
-                    lo = std::isnan(lo) ? s.low[i] : std::min(lo, s.low[i]);
-                    hi = std::isnan(hi) ? s.high[i] : std::max(hi, s.high[i]);
+                    if (ys->empty() || !std::isfinite((*ys)[i])) continue;
+                    x0_ = std::min(x0_, x);
+                    x1_ = std::max(x1_, x);
+                    y0_ = std::min(y0_, (*ys)[i]);
+                    y1_ = std::max(y1_, (*ys)[i]);
                 }
             }
-            b.x.push_back(n ? sx / double(n) : nan);
-            b.mean.push_back(n ? sy / double(n) : nan);
-            b.low.push_back(n ? lo : nan);
-            b.high.push_back(n ? hi : nan);
-        }
-        s = b;
+        if (!(x0_ <= x1_)) x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
+        if (logY_ && yLogFloor_ > 0 && std::log10(yLogFloor_) < y1_)  // lower: off the bottom
+            y0_ = std::max(y0_, std::log10(yLogFloor_));
+        dataY0_ = y0_, dataY1_ = y1_;  // for a log axis
+        if (logY_)                     // band edges <= 0: far below the axis, clipped
+            for (auto& s : series_)
+                for (auto* edge : {&s.low, &s.high})
+                    for (double& v : *edge)
+                        if (v == kBelow) v = y0_ - 10;
+        const bool fromZero = !logY_ && y0_ >= 0 && y0_ < 0.5 * y1_;
+        if (fromZero) y0_ = 0;
+        const double pad = 0.04 * (y1_ - y0_);
+        y1_ += pad;
+        if (!fromZero) y0_ -= pad;
     }
 
-    // How each series is drawn: its runs of finite points; isolated points are markers with
-    // their band as an error bar; a series of few points marks every point.
-    struct Look
+    /** Series of more points than half the image is wide: drawn binned by pixel column
+     * (binDenseSeries); one without a band gets the range of each bin as its band. */
+    void markDenseSeries()
     {
-        std::vector<std::pair<size_t, size_t>> curve, band;
-        size_t points = 0;
-        bool marked = false, isolated = false, barred = false;
-        int dash = 0;
-    };
-    std::vector<Look> looks(series.size());
-    size_t bands = 0;
-    bool anyBar = false;
-    for (size_t k = 0; k < series.size(); k++)
-    {
-        const Series& s = series[k];
-        Look& l = looks[k];
-        l.curve = runs(s.mean.size(), [&](size_t i)
-                       { return std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]); });
-        for (const auto& [b, e] : l.curve) l.points += e - b;
-        l.isolated = !l.curve.empty() && l.points == l.curve.size();
-        l.marked = l.points <= 30;
-        l.dash = dashOf(k);
-        if (!s.low.empty())
+        dense_.assign(series_.size(), false);
+        for (size_t k = 0; k < series_.size(); k++)
         {
-            l.band = runs(s.mean.size(),
-                          [&](size_t i) {
-                              return std::isfinite(xOf(s, i)) && std::isfinite(s.low[i]) &&
-                                     std::isfinite(s.high[i]);
-                          });
-            bool wide = false;
-            for (const auto& [b, e] : l.band) wide = wide || e - b > 1;
-            bands += wide;
-            l.barred = !l.band.empty();
-            anyBar = anyBar || (l.barred && l.isolated);
+            Series& s = series_[k];
+            size_t n = 0;
+            for (size_t i = 0; i < s.mean.size(); i++)
+                n += std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]);
+            dense_[k] = n > size_t(widthPx_ / 2);
+            if (dense_[k] && s.low.empty())
+            {
+                s.low = s.high = s.mean;
+                s.bandLabel = "min..max per 3 pixel columns";
+            }
         }
     }
-    const double bandAlpha = bands <= 2 ? 0.2 : std::max(0.07, 0.45 / double(bands));
 
-    for (auto& r : rows)
+    /** Fonts and sizes [px], in proportion to the image. */
+    void chooseSizes()
     {
-        if (r.series == SIZE_MAX)  // the band note
-        {
-            r.text = std::string(bands > 0 && anyBar ? "shaded and bars: "
-                                 : bands > 0         ? "shaded: "
-                                                     : "bars: ") +
-                     ascii(commonBand);
-            r.text = font.fit(r.text, legendW - swatch - 3 * margin);
-            r.band = bands > 0;
-            r.bar = bands == 0;
-            continue;
-        }
-        const Look& l = looks[r.series];
-        r.line = !l.isolated;
-        r.band = !series[r.series].low.empty() && !l.isolated;
-        r.marker = l.marked;
-        r.bar = l.isolated && l.barred;
-        r.dash = l.dash;
+        sc_ = std::clamp(std::min(widthPx_ / 900.0, heightPx_ / 500.0), 0.5, 3.0);
+        margin_ = int(std::lround(12 * sc_));
+        tickLen_ = int(std::lround(5 * sc_));
+        titleFont_ = Font{kTitleFont, 0.65 * sc_, 1};
+        font_ = Font{kFont, 0.45 * sc_, 1};
+        smallFont_ = Font{kFont, 0.38 * sc_, 1};
+        labelFont_ = Font{kFont, 0.5 * sc_, 1};
+        textH_ = font_.size("0").height;
+        labelH_ = labelFont_.size("Ag").height + labelFont_.size("Ag").height / 2;
+        lineW_ = std::max(1, int(std::lround(2 * sc_)));
+        markerR_ = 3.5 * sc_, isolatedR_ = 4.5 * sc_;
+        swatch_ = int(std::lround(30 * sc_));
+        rowH_ = int(std::lround(22 * sc_));
     }
-    if (!rows.empty() && rows.back().series == SIZE_MAX && bands == 0 && !anyBar)
-        rows.pop_back();  // no band drawn after all
 
-    for (double t : xa.ticks)
-        cv::line(img, fixedPoint(px(t), top), fixedPoint(px(t), bottom), kGrid, 1, cv::LINE_AA,
-                 kShift);
-    for (double t : ya.ticks)
-        cv::line(img, fixedPoint(left, py(t)), fixedPoint(right, py(t)), kGrid, 1, cv::LINE_AA,
-                 kShift);
+    /** Legend rows: one per labelled series, plus the band note when common to all bands
+     * (at its longest for now: finishLegend words it); the legend's width. */
+    void startLegend()
+    {
+        for (const auto& s : series_)
+        {
+            if (s.low.empty()) continue;
+            if (commonBand_.empty()) commonBand_ = s.bandLabel;
+            bandsAgree_ = bandsAgree_ && s.bandLabel == commonBand_;
+        }
+        for (size_t i = 0; i < series_.size(); i++)
+        {
+            const Series& s = series_[i];
+            if (s.label.empty()) continue;
+            std::string text = ascii(s.label);
+            if (!bandsAgree_ && !s.low.empty() && !s.bandLabel.empty())
+                text += " (" + ascii(s.bandLabel) + ")";
+            LegendRow r;
+            r.text = text;
+            r.colour = colourOf(i);
+            r.series = i;
+            rows_.push_back(r);
+        }
+        if (bandsAgree_ && !commonBand_.empty())
+        {
+            LegendRow r;
+            r.text = "shaded and bars: " + ascii(commonBand_);  // the longest it can be
+            r.colour = Rgb{120, 120, 120};
+            rows_.push_back(r);
+        }
+        if (rows_.empty()) return;
+        int tw = 0;
+        for (const auto& r : rows_) tw = std::max(tw, font_.size(r.text).width);
+        const int maxText = int(0.4 * widthPx_) - swatch_ - 3 * margin_;
+        tw = std::min(tw, maxText);
+        for (auto& r : rows_) r.text = font_.fit(r.text, maxText);
+        legendW_ = swatch_ + tw + 3 * margin_;
+    }
 
-    // Isolated points (a method's single result) that would cover each other, close in x with
-    // overlapping bars, are moved apart sideways, a marker width each, around where they were.
-    std::map<std::pair<size_t, size_t>, double> dodge;  // (series, index) -> dx [px]
+    /** The plot area and its axes: y first (its labels set the left margin), then x. */
+    void layOutAxes()
+    {
+        titleH_ = titleFont_.size("Ag").height + 2 * margin_;
+        top_ = titleH_;
+        bottom_ = heightPx_ - margin_ - labelH_ - textH_ - 2 * tickLen_;
+        plotH_ = bottom_ - top_;
+        if (plotH_ < 40) throw std::invalid_argument("drawLinePlot: image too short");
+        const int yTarget = std::max(2, plotH_ / int(55 * sc_));
+        ya_ = logY_ ? logAxis(dataY0_, dataY1_, yTarget) : makeAxis(y0_, y1_, yTarget, true);
+        int yTickW = 0;
+        for (const auto& l : ya_.labels) yTickW = std::max(yTickW, font_.size(l).width);
+        left_ = margin_ + (yLabel_.empty() ? 0 : labelH_) + yTickW + 2 * tickLen_;
+        right_ = widthPx_ - margin_ - (legendW_ > 0 ? legendW_ + margin_ : 0);
+        plotW_ = right_ - left_;
+        if (plotW_ < 60) throw std::invalid_argument("drawLinePlot: image too narrow");
+        const int xTarget = std::max(2, plotW_ / int(90 * sc_));
+        xa_ = logX_ ? logAxis(x0_, x1_, xTarget) : makeAxis(x0_, x1_, xTarget, false);
+    }
+
+    /** Dense series binned: runs of k consecutive entries (k = 3 x entries / plot width,
+     * rounded up: about three pixel columns each), each drawn at the mean of its points, with
+     * its lowest and highest band edge (or point) as the band. The mean of a bin of k steps
+     * that jump between two values wanders by 1/k of their difference: a line, not an area. */
+    void binDenseSeries()
+    {
+        for (size_t k = 0; k < series_.size(); k++)
+        {
+            if (!dense_[k]) continue;
+            Series& s = series_[k];
+            const size_t per =
+                std::max<size_t>(2, (3 * s.mean.size() + size_t(plotW_) - 1) / size_t(plotW_));
+            Series b;
+            b.label = s.label;
+            b.bandLabel = s.bandLabel;
+            b.colour = s.colour;
+            b.style = s.style;
+            for (size_t first = 0; first < s.mean.size(); first += per)
+            {
+                double sx = 0, sy = 0, lo = kNan, hi = kNan;
+                size_t n = 0;
+                for (size_t i = first; i < std::min(s.mean.size(), first + per); i++)
+                {
+                    const double x = xOf(s, i);
+                    if (!std::isfinite(x)) continue;
+                    if (std::isfinite(s.mean[i])) sx += x, sy += s.mean[i], n++;
+                    if (std::isfinite(s.low[i]) && std::isfinite(s.high[i]))
+                    {
+                        lo = std::isnan(lo) ? s.low[i] : std::min(lo, s.low[i]);
+                        hi = std::isnan(hi) ? s.high[i] : std::max(hi, s.high[i]);
+                    }
+                }
+                b.x.push_back(n ? sx / double(n) : kNan);
+                b.mean.push_back(n ? sy / double(n) : kNan);
+                b.low.push_back(n ? lo : kNan);
+                b.high.push_back(n ? hi : kNan);
+            }
+            s = b;
+        }
+    }
+
+    /** Each series' Look; how many bands are wide (their shading's alpha) and whether any
+     * isolated point has an error bar. */
+    void chooseLooks()
+    {
+        looks_.assign(series_.size(), Look{});
+        size_t bands = 0;
+        for (size_t k = 0; k < series_.size(); k++)
+        {
+            const Series& s = series_[k];
+            Look& l = looks_[k];
+            l.curve = runs(s.mean.size(), [&](size_t i)
+                           { return std::isfinite(xOf(s, i)) && std::isfinite(s.mean[i]); });
+            for (const auto& [b, e] : l.curve) l.points += e - b;
+            l.isolated = !l.curve.empty() && l.points == l.curve.size();
+            l.marked = l.points <= 30;
+            l.dash = dashOf(k);
+            if (!s.low.empty())
+            {
+                l.band = runs(s.mean.size(),
+                              [&](size_t i) {
+                                  return std::isfinite(xOf(s, i)) && std::isfinite(s.low[i]) &&
+                                         std::isfinite(s.high[i]);
+                              });
+                bool wide = false;
+                for (const auto& [b, e] : l.band) wide = wide || e - b > 1;
+                bands += wide;
+                l.barred = !l.band.empty();
+                anyBar_ = anyBar_ || (l.barred && l.isolated);
+            }
+        }
+        bands_ = bands;
+        bandAlpha_ = bands <= 2 ? 0.2 : std::max(0.07, 0.45 / double(bands));
+    }
+
+    /** The legend rows' swatches from the looks; the band note worded (or dropped). */
+    void finishLegend()
+    {
+        for (auto& r : rows_)
+        {
+            if (r.series == SIZE_MAX)  // the band note
+            {
+                r.text = std::string(bands_ > 0 && anyBar_ ? "shaded and bars: "
+                                     : bands_ > 0          ? "shaded: "
+                                                           : "bars: ") +
+                         ascii(commonBand_);
+                r.text = font_.fit(r.text, legendW_ - swatch_ - 3 * margin_);
+                r.band = bands_ > 0;
+                r.bar = bands_ == 0;
+                continue;
+            }
+            const Look& l = looks_[r.series];
+            r.line = !l.isolated;
+            r.band = !series_[r.series].low.empty() && !l.isolated;
+            r.marker = l.marked;
+            r.bar = l.isolated && l.barred;
+            r.dash = l.dash;
+        }
+        if (!rows_.empty() && rows_.back().series == SIZE_MAX && bands_ == 0 && !anyBar_)
+            rows_.pop_back();  // no band drawn after all
+    }
+
+    /** The light grid at the ticks. */
+    void drawGrid()
+    {
+        for (double t : xa_.ticks)
+            cv::line(img_, fixedPoint(px(t), top_), fixedPoint(px(t), bottom_), kGrid, 1,
+                     cv::LINE_AA, kShift);
+        for (double t : ya_.ticks)
+            cv::line(img_, fixedPoint(left_, py(t)), fixedPoint(right_, py(t)), kGrid, 1,
+                     cv::LINE_AA, kShift);
+    }
+
+    /** Isolated points (a method's single result) that would cover each other, close in x with
+     * overlapping bars, are moved apart sideways, a marker width each, around where they were. */
+    void dodgeIsolatedPoints()
     {
         struct Point
         {
@@ -380,22 +473,22 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             double x, lo, hi;  // [px]
         };
         std::vector<Point> pts;
-        for (size_t k = 0; k < series.size(); k++)
+        for (size_t k = 0; k < series_.size(); k++)
         {
-            if (!looks[k].isolated) continue;
-            const Series& s = series[k];
-            for (const auto& [b, e] : looks[k].curve)
+            if (!looks_[k].isolated) continue;
+            const Series& s = series_[k];
+            for (const auto& [b, e] : looks_[k].curve)
             {
                 const bool bar =
                     !s.low.empty() && std::isfinite(s.low[b]) && std::isfinite(s.high[b]);
                 const double y = py(s.mean[b]);
                 pts.push_back({k, b, px(xOf(s, b)),
-                               std::min(y, bar ? py(s.high[b]) : y) - isolatedR,
-                               std::max(y, bar ? py(s.low[b]) : y) + isolatedR});
+                               std::min(y, bar ? py(s.high[b]) : y) - isolatedR_,
+                               std::max(y, bar ? py(s.low[b]) : y) + isolatedR_});
             }
         }
         std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
-        const double gap = 2 * isolatedR + 2 * sc;
+        const double gap = 2 * isolatedR_ + 2 * sc_;
         for (size_t g = 0; g < pts.size();)
         {
             size_t h = g + 1;  // the group: each close to the one before and overlapping it
@@ -406,77 +499,67 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
             for (size_t j = g; j < h; j++) mean += pts[j].x;
             mean /= double(h - g);
             for (size_t j = g; j < h; j++)
-                dodge[{pts[j].k, pts[j].i}] =
+                dodge_[{pts[j].k, pts[j].i}] =
                     h - g == 1 ? 0
                                : mean + gap * (double(j - g) - 0.5 * double(h - g - 1)) - pts[j].x;
             g = h;
         }
     }
-    const auto shifted = [&](size_t k, size_t i)
-    {
-        const auto it = dodge.find({k, i});
-        return it == dodge.end() ? 0.0 : it->second;
-    };
 
-    // Data, clipped to the plot frame (drawn into the plot area only).
-    cv::Mat roi = img(area);
-    const auto at = [&](double x, double y) { return fixedPoint(px(x) - left, py(y) - top); };
-    for (size_t k = 0; k < series.size(); k++)
+    /** The bands, shaded into the plot area `roi` (error bars of isolated points: drawSeries). */
+    void drawBands(cv::Mat& roi) const
     {
-        const Series& s = series[k];
-        if (s.low.empty()) continue;
-        cv::Mat overlay = roi.clone();
-        bool any = false;
-        for (const auto& [b, e] : looks[k].band)
+        for (size_t k = 0; k < series_.size(); k++)
         {
-            if (e - b == 1 && looks[k].isolated) continue;  // an error bar, drawn later
-            std::vector<cv::Point> poly;
-            for (size_t i = b; i < e; i++) poly.push_back(at(xOf(s, i), s.high[i]));
-            for (size_t i = e; i-- > b;) poly.push_back(at(xOf(s, i), s.low[i]));
-            if (e - b == 1)  // a band of one point between gaps: a line
-                cv::line(overlay, poly[0], poly[1], bgr(colourOf(k)), lineW, cv::LINE_AA, kShift);
-            else
-                cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly}, bgr(colourOf(k)),
-                             cv::LINE_AA, kShift);
-            any = true;
+            const Series& s = series_[k];
+            if (s.low.empty()) continue;
+            cv::Mat overlay = roi.clone();
+            bool any = false;
+            for (const auto& [b, e] : looks_[k].band)
+            {
+                if (e - b == 1 && looks_[k].isolated) continue;  // an error bar, drawn later
+                std::vector<cv::Point> poly;
+                for (size_t i = b; i < e; i++) poly.push_back(inArea(xOf(s, i), s.high[i]));
+                for (size_t i = e; i-- > b;) poly.push_back(inArea(xOf(s, i), s.low[i]));
+                if (e - b == 1)  // a band of one point between gaps: a line
+                    cv::line(overlay, poly[0], poly[1], bgr(colourOf(k)), lineW_, cv::LINE_AA,
+                             kShift);
+                else
+                    cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{poly},
+                                 bgr(colourOf(k)), cv::LINE_AA, kShift);
+                any = true;
+            }
+            if (any) cv::addWeighted(overlay, bandAlpha_, roi, 1 - bandAlpha_, 0, roi);
         }
-        if (any) cv::addWeighted(overlay, bandAlpha, roi, 1 - bandAlpha, 0, roi);
     }
-    for (size_t k = 0; k < series.size(); k++)
+
+    /** Series k into the plot area `roi`: its curves, the error bars of its isolated points,
+     * its markers and dots. */
+    void drawSeries(cv::Mat& roi, size_t k) const
     {
-        const Series& s = series[k];
-        const Look& l = looks[k];
+        const Series& s = series_[k];
+        const Look& l = looks_[k];
         const cv::Scalar c = bgr(colourOf(k));
-        const int w = lineW;
+        const int w = lineW_;
         for (const auto& [b, e] : l.curve)
         {
             std::vector<cv::Point> pts;
-            for (size_t i = b; i < e; i++) pts.push_back(at(xOf(s, i), s.mean[i]));
-            if (pts.size() > 1) drawStyledPolyline(roi, pts, c, w, l.dash, sc);
+            for (size_t i = b; i < e; i++) pts.push_back(inArea(xOf(s, i), s.mean[i]));
+            if (pts.size() > 1) drawStyledPolyline(roi, pts, c, w, l.dash, sc_);
         }
         for (const auto& [b, e] : l.band)  // error bars of isolated points
         {
             if (e - b != 1 || !l.isolated || !std::isfinite(s.mean[b])) continue;
-            const double x = xOf(s, b);
-            const int cap = fixedLength(3.5 * sc);
-            const cv::Point dx(fixedLength(std::abs(shifted(k, b))) * (shifted(k, b) < 0 ? -1 : 1),
-                               0);
-            const cv::Point hi = at(x, s.high[b]) + dx, lo = at(x, s.low[b]) + dx;
-            const int t = std::max(1, int(std::lround(1.5 * sc)));
-            cv::line(roi, lo, hi, c, t, cv::LINE_AA, kShift);
-            cv::line(roi, hi - cv::Point(cap, 0), hi + cv::Point(cap, 0), c, t, cv::LINE_AA,
-                     kShift);
-            cv::line(roi, lo - cv::Point(cap, 0), lo + cv::Point(cap, 0), c, t, cv::LINE_AA,
-                     kShift);
+            drawErrorBar(roi, k, b, c);
         }
         for (const auto& [b, e] : l.curve)
             for (size_t i = b; i < e; i++)
             {
                 const cv::Point p =
-                    fixedPoint(px(xOf(s, i)) - left + shifted(k, i), py(s.mean[i]) - top);
+                    fixedPoint(px(xOf(s, i)) - left_ + shifted(k, i), py(s.mean[i]) - top_);
                 if (l.marked || l.isolated)
                 {
-                    const double r = l.isolated ? isolatedR : markerR;
+                    const double r = l.isolated ? isolatedR_ : markerR_;
                     cv::circle(roi, p, fixedLength(r), c, cv::FILLED, cv::LINE_AA, kShift);
                     cv::circle(roi, p, fixedLength(r), kWhite, 1, cv::LINE_AA, kShift);
                 }
@@ -484,101 +567,171 @@ void drawLinePlot(const std::string& title, const std::string& xLabel, const std
                     cv::circle(roi, p, fixedLength(w), c, cv::FILLED, cv::LINE_AA, kShift);
             }
     }
-    // Point labels beside their points, right of them unless that leaves the frame.
-    for (size_t k = 0; k < series.size(); k++)
+
+    /** The error bar of isolated point b of series k, in colour c, moved as its marker is. */
+    void drawErrorBar(cv::Mat& roi, size_t k, size_t b, const cv::Scalar& c) const
     {
-        const Series& s = series[k];
-        for (size_t i = 0; i < s.pointLabels.size(); i++)
+        const Series& s = series_[k];
+        const double x = xOf(s, b);
+        const int cap = fixedLength(3.5 * sc_);
+        const cv::Point dx(fixedLength(std::abs(shifted(k, b))) * (shifted(k, b) < 0 ? -1 : 1), 0);
+        const cv::Point hi = inArea(x, s.high[b]) + dx, lo = inArea(x, s.low[b]) + dx;
+        const int t = std::max(1, int(std::lround(1.5 * sc_)));
+        cv::line(roi, lo, hi, c, t, cv::LINE_AA, kShift);
+        cv::line(roi, hi - cv::Point(cap, 0), hi + cv::Point(cap, 0), c, t, cv::LINE_AA, kShift);
+        cv::line(roi, lo - cv::Point(cap, 0), lo + cv::Point(cap, 0), c, t, cv::LINE_AA, kShift);
+    }
+
+    /** Point labels beside their points, right of them unless that leaves the frame. */
+    void drawPointLabels(cv::Mat& roi) const
+    {
+        for (size_t k = 0; k < series_.size(); k++)
         {
-            if (s.pointLabels[i].empty() || !std::isfinite(xOf(s, i)) || !std::isfinite(s.mean[i]))
-                continue;
-            const std::string t = ascii(s.pointLabels[i]);
-            const cv::Size ts = smallFont.size(t);
-            const double gap = markerR + 3 * sc;
-            const double at = px(xOf(s, i)) - left + shifted(k, i);
-            double x = at + gap;
-            if (x + ts.width > plotW - 2) x = at - gap - ts.width;
-            const double y = py(s.mean[i]) - top - gap;
-            smallFont.put(roi, t, int(std::lround(x)),
-                          int(std::lround(std::max(y, double(ts.height + 2)))), bgr(colourOf(k)));
+            const Series& s = series_[k];
+            for (size_t i = 0; i < s.pointLabels.size(); i++)
+            {
+                if (s.pointLabels[i].empty() || !std::isfinite(xOf(s, i)) ||
+                    !std::isfinite(s.mean[i]))
+                    continue;
+                const std::string t = ascii(s.pointLabels[i]);
+                const cv::Size ts = smallFont_.size(t);
+                const double gap = markerR_ + 3 * sc_;
+                const double at = px(xOf(s, i)) - left_ + shifted(k, i);
+                double x = at + gap;
+                if (x + ts.width > plotW_ - 2) x = at - gap - ts.width;
+                const double y = py(s.mean[i]) - top_ - gap;
+                smallFont_.put(roi, t, int(std::lround(x)),
+                               int(std::lround(std::max(y, double(ts.height + 2)))),
+                               bgr(colourOf(k)));
+            }
         }
     }
 
-    // Frame, ticks, numbers, axis labels.
-    cv::rectangle(img, area, kFrame, 1);
-    for (size_t i = 0; i < xa.ticks.size(); i++)
+    /** The plot frame, the ticks and their numbers. */
+    void drawFrameAndTicks()
     {
-        const int x = int(std::lround(px(xa.ticks[i])));
-        cv::line(img, {x, bottom}, {x, bottom + tickLen}, kFrame, 1);
-        const int w = font.size(xa.labels[i]).width;
-        font.put(img, xa.labels[i], x - w / 2, bottom + 2 * tickLen + textH);
+        cv::rectangle(img_, cv::Rect(left_, top_, plotW_, plotH_), kFrame, 1);
+        for (size_t i = 0; i < xa_.ticks.size(); i++)
+        {
+            const int x = int(std::lround(px(xa_.ticks[i])));
+            cv::line(img_, {x, bottom_}, {x, bottom_ + tickLen_}, kFrame, 1);
+            const int w = font_.size(xa_.labels[i]).width;
+            font_.put(img_, xa_.labels[i], x - w / 2, bottom_ + 2 * tickLen_ + textH_);
+        }
+        for (size_t i = 0; i < ya_.ticks.size(); i++)
+        {
+            const int y = int(std::lround(py(ya_.ticks[i])));
+            cv::line(img_, {left_ - tickLen_, y}, {left_, y}, kFrame, 1);
+            const int w = font_.size(ya_.labels[i]).width;
+            font_.put(img_, ya_.labels[i], left_ - 2 * tickLen_ - w, y + textH_ / 2);
+        }
     }
-    for (size_t i = 0; i < ya.ticks.size(); i++)
+
+    /** The axis labels: x below the numbers, y turned up along the left edge. */
+    void drawAxisLabels()
     {
-        const int y = int(std::lround(py(ya.ticks[i])));
-        cv::line(img, {left - tickLen, y}, {left, y}, kFrame, 1);
-        const int w = font.size(ya.labels[i]).width;
-        font.put(img, ya.labels[i], left - 2 * tickLen - w, y + textH / 2);
-    }
-    if (!xLabel.empty())
-    {
-        const std::string t = labelFont.fit(ascii(xLabel), plotW);
-        labelFont.put(img, t, left + (plotW - labelFont.size(t).width) / 2, heightPx - margin);
-    }
-    if (!yLabel.empty())
-    {
+        if (!xLabel_.empty())
+        {
+            const std::string t = labelFont_.fit(ascii(xLabel_), plotW_);
+            labelFont_.put(img_, t, left_ + (plotW_ - labelFont_.size(t).width) / 2,
+                           heightPx_ - margin_);
+        }
+        if (yLabel_.empty()) return;
         // Drawn horizontally into a strip, then turned 90 degrees counter-clockwise.
-        const std::string t = labelFont.fit(ascii(yLabel), plotH);
+        const std::string t = labelFont_.fit(ascii(yLabel_), plotH_);
         int base = 0;
-        const cv::Size ts = labelFont.size(t, &base);
+        const cv::Size ts = labelFont_.size(t, &base);
         cv::Mat strip(ts.height + base + 2, ts.width + 2, CV_8UC3, kWhite);
-        labelFont.put(strip, t, 1, ts.height + 1);
+        labelFont_.put(strip, t, 1, ts.height + 1);
         cv::Mat turned;
         cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-        const cv::Rect dst(margin, top + (plotH - turned.rows) / 2, turned.cols, turned.rows);
-        const cv::Rect inside = dst & cv::Rect(0, 0, widthPx, heightPx);
+        const cv::Rect dst(margin_, top_ + (plotH_ - turned.rows) / 2, turned.cols, turned.rows);
+        const cv::Rect inside = dst & cv::Rect(0, 0, widthPx_, heightPx_);
         turned(cv::Rect(inside.x - dst.x, inside.y - dst.y, inside.width, inside.height))
-            .copyTo(img(inside));
+            .copyTo(img_(inside));
     }
 
-    // Legend to the right of the plot area.
-    if (!rows.empty())
+    /** The legend, boxed to the right of the plot area. */
+    void drawLegend()
     {
-        const cv::Rect box(right + margin, top, legendW, int(rows.size()) * rowH + margin);
-        cv::rectangle(img, box, kFrame, 1);
-        for (size_t i = 0; i < rows.size(); i++)
+        if (rows_.empty()) return;
+        const cv::Rect box(right_ + margin_, top_, legendW_, int(rows_.size()) * rowH_ + margin_);
+        cv::rectangle(img_, box, kFrame, 1);
+        for (size_t i = 0; i < rows_.size(); i++)
         {
-            const Row& r = rows[i];
-            const int x = box.x + margin;
-            const int yMid = box.y + margin / 2 + int(i) * rowH + rowH / 2;
-            const cv::Scalar c = bgr(r.colour);
-            if (r.band)
-                cv::rectangle(img, cv::Rect(x, yMid - rowH / 4, swatch, rowH / 2),
-                              tint(r.colour, r.line ? 0.2 : 0.35), cv::FILLED);
-            if (r.line)
-                drawStyledPolyline(img, {fixedPoint(x, yMid), fixedPoint(x + swatch, yMid)}, c,
-                                   lineW, r.dash, sc);
-            if (r.bar)
-            {
-                const int h = rowH / 2 - 1, cap = int(std::lround(3.5 * sc));
-                const int t = std::max(1, int(std::lround(1.5 * sc)));
-                const int xm = x + swatch / 2;
-                cv::line(img, {xm, yMid - h}, {xm, yMid + h}, c, t, cv::LINE_AA);
-                cv::line(img, {xm - cap, yMid - h}, {xm + cap, yMid - h}, c, t, cv::LINE_AA);
-                cv::line(img, {xm - cap, yMid + h}, {xm + cap, yMid + h}, c, t, cv::LINE_AA);
-            }
-            if (r.marker || (!r.line && !r.band && !r.bar))
-            {
-                const double rr = r.line ? markerR : isolatedR;
-                cv::circle(img, fixedPoint(x + swatch / 2.0, yMid), fixedLength(rr), c, cv::FILLED,
-                           cv::LINE_AA, kShift);
-            }
-            font.put(img, r.text, x + swatch + margin, yMid + textH / 2);
+            const int yMid = box.y + margin_ / 2 + int(i) * rowH_ + rowH_ / 2;
+            drawLegendRow(rows_[i], box.x + margin_, yMid);
         }
     }
-    titleFont.put(img, titleFont.fit(ascii(title), widthPx - 2 * margin), margin,
-                  titleH - margin - 2);
-    writePng(img, pngPath);
+
+    /** Legend row r: its swatch from x and its text, centred on yMid [px]. */
+    void drawLegendRow(const LegendRow& r, int x, int yMid)
+    {
+        const cv::Scalar c = bgr(r.colour);
+        if (r.band)
+            cv::rectangle(img_, cv::Rect(x, yMid - rowH_ / 4, swatch_, rowH_ / 2),
+                          tint(r.colour, r.line ? 0.2 : 0.35), cv::FILLED);
+        if (r.line)
+            drawStyledPolyline(img_, {fixedPoint(x, yMid), fixedPoint(x + swatch_, yMid)}, c,
+                               lineW_, r.dash, sc_);
+        if (r.bar)
+        {
+            const int h = rowH_ / 2 - 1, cap = int(std::lround(3.5 * sc_));
+            const int t = std::max(1, int(std::lround(1.5 * sc_)));
+            const int xm = x + swatch_ / 2;
+            cv::line(img_, {xm, yMid - h}, {xm, yMid + h}, c, t, cv::LINE_AA);
+            cv::line(img_, {xm - cap, yMid - h}, {xm + cap, yMid - h}, c, t, cv::LINE_AA);
+            cv::line(img_, {xm - cap, yMid + h}, {xm + cap, yMid + h}, c, t, cv::LINE_AA);
+        }
+        if (r.marker || (!r.line && !r.band && !r.bar))
+        {
+            const double rr = r.line ? markerR_ : isolatedR_;
+            cv::circle(img_, fixedPoint(x + swatch_ / 2.0, yMid), fixedLength(rr), c, cv::FILLED,
+                       cv::LINE_AA, kShift);
+        }
+        font_.put(img_, r.text, x + swatch_ + margin_, yMid + textH_ / 2);
+    }
+
+    // What to draw.
+    std::string title_, xLabel_, yLabel_;
+    std::vector<Series> series_;  //!< in plot coordinates, dense ones binned
+    int widthPx_, heightPx_;
+    bool logX_, logY_;
+    double yLogFloor_;
+    // The data's ranges (findDataRanges).
+    double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1, dataY0_ = 0, dataY1_ = 1;
+    std::vector<bool> dense_;
+    // Fonts and sizes (chooseSizes).
+    double sc_ = 1;
+    int margin_ = 0, tickLen_ = 0, textH_ = 0, labelH_ = 0, lineW_ = 1, swatch_ = 0, rowH_ = 0;
+    Font titleFont_, font_, smallFont_, labelFont_;
+    double markerR_ = 0, isolatedR_ = 0;
+    // The legend (startLegend, finishLegend).
+    std::string commonBand_;
+    bool bandsAgree_ = true;
+    std::vector<LegendRow> rows_;
+    int legendW_ = 0;
+    // The plot area and axes (layOutAxes).
+    int titleH_ = 0, top_ = 0, bottom_ = 0, plotH_ = 0, left_ = 0, right_ = 0, plotW_ = 0;
+    Axis xa_, ya_;
+    // Drawing (chooseLooks, dodgeIsolatedPoints).
+    cv::Mat img_;
+    std::vector<Look> looks_;
+    size_t bands_ = 0;  //!< bands wider than one point
+    bool anyBar_ = false;
+    double bandAlpha_ = 0.2;
+    std::map<std::pair<size_t, size_t>, double> dodge_;  //!< (series, index) -> dx [px]
+};
+}  // namespace
+
+void drawLinePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
+                  const std::vector<Series>& input, const std::string& pngPath, int widthPx,
+                  int heightPx, AxisScale xScale, AxisScale yScale, double yLogFloor)
+{
+    checkPlotInput(input, widthPx, heightPx);
+    writePng(
+        LinePlot(title, xLabel, yLabel, input, widthPx, heightPx, xScale, yScale, yLogFloor).draw(),
+        pngPath);
 }
 
 }  // namespace acslam
