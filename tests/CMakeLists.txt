@@ -32,6 +32,8 @@ endif()
 # test_figures.cpp reads the PNGs back with cv::imread.
 target_link_libraries(acslam_tests PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# A few tests check libacslam's private helpers directly (e.g. data/detail/mrclam_files.h).
+target_include_directories(acslam_tests PRIVATE ${PROJECT_SOURCE_DIR}/libacslam/src)
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -22,6 +22,7 @@
 #include <tuple>
 #include <vector>
 
+#include "data/detail/mrclam_files.h"  // private: the MRCLAM readers (libacslam/src)
 #include "test_common.h"
 
 using namespace acslam;
@@ -362,6 +363,39 @@ TEST_CASE("MRCLAM import: constant v and w integrate to an arc, Vicon in the fir
     for (const auto& p : vicon) checkPose(p.pose, arc(kV, kW, p.time - kStepTimes[0]), kChord);
     const auto move = d.steps[1].action->getBestMovementEstimation();
     CHECK(move->motionModelConfiguration.gaussianModel.a4 == mrclamMotionModel().gaussianModel.a4);
+}
+
+TEST_CASE("MRCLAM readers: the Vicon yaw wrapped for the import, unwrapped for the calibration",
+          "[importers][mrclam]")
+{
+    // Yaw 4 rad (beyond pi), then -2 and -1 rad: each step turns +0.28 and +1 rad the short way.
+    const std::string path = freshDir("mrclam_yaw") + "/Robot1_Groundtruth.dat";
+    writeText(path,
+              "# Time [s]    x [m]    y [m]    orientation [rad]\n"
+              "10.0 \t 1.0 \t 2.0 \t 4.0\n"
+              "10.5 \t 1.5 \t 2.5 \t -2.0\n"
+              "11.0 \t 2.0 \t 3.0 \t -1.0\n");
+    const auto wrapped = detail::readMrclamGroundtruth(path, detail::MrclamYaw::Wrapped);
+    const auto unwrapped = detail::readMrclamGroundtruth(path, detail::MrclamYaw::Unwrapped);
+    REQUIRE(wrapped.size() == 3);
+    REQUIRE(unwrapped.size() == 3);
+    for (size_t k = 0; k < 3; k++)
+    {
+        INFO("row " << k);
+        CHECK(wrapped[k].time == unwrapped[k].time);
+        CHECK(wrapped[k].pose.x == unwrapped[k].pose.x);
+        CHECK(wrapped[k].pose.y == unwrapped[k].pose.y);
+    }
+    CHECK(wrapped[0].time == 10.0);
+    CHECK(wrapped[2].pose.x == 2.0);
+    // Wrapped (the import): each yaw on its own into (-pi, pi].
+    CHECK(wrapped[0].pose.phi == Approx(4.0 - 2 * M_PI).margin(1e-12));
+    CHECK(wrapped[1].pose.phi == Approx(-2.0).margin(1e-12));
+    CHECK(wrapped[2].pose.phi == Approx(-1.0).margin(1e-12));
+    // Unwrapped (the calibration): the first as in the file, then continuous, past 2 pi.
+    CHECK(unwrapped[0].pose.phi == Approx(4.0).margin(1e-12));
+    CHECK(unwrapped[1].pose.phi == Approx(2 * M_PI - 2.0).margin(1e-12));
+    CHECK(unwrapped[2].pose.phi == Approx(2 * M_PI - 1.0).margin(1e-12));
 }
 
 TEST_CASE("MRCLAM import: max_step_interval_s fills long gaps with odometry-only steps",

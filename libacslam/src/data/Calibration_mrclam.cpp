@@ -35,18 +35,8 @@ namespace
 {
 using detail::kMrclamRobots;
 
-struct Velocity
-{
-    double time, v, w;
-};
-
-struct MeasurementRow
-{
-    double time;
-    long long barcode;
-    double range, bearing;
-    size_t line;
-};
+using Velocity = detail::MrclamVelocity;
+using MeasurementRow = detail::MrclamMeasurement;
 
 std::map<int, Vector2> readLandmarks(const std::string& dir)
 {
@@ -54,61 +44,6 @@ std::map<int, Vector2> readLandmarks(const std::string& dir)
     for (const auto& l : detail::readMrclamLandmarks(dir))
         out.emplace(l.subject, Vector2(l.x, l.y));
     return out;
-}
-
-/** Odometry of one robot, times as published. */
-std::vector<Velocity> readVelocities(const std::string& path)
-{
-    std::vector<Velocity> odo;
-    detail::forEachRow(path,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 3, "time v w", path, line);
-                           if (!odo.empty())
-                               requireIncreasing(odo.back().time, v[0], false, path, line);
-                           odo.push_back({v[0], v[1], v[2]});
-                       });
-    if (odo.empty()) throw std::runtime_error(path + ": no rows");
-    return odo;
-}
-
-/** Vicon poses of one robot, yaw unwrapped (continuous). */
-std::vector<StampedPose> readVicon(const std::string& path)
-{
-    std::vector<StampedPose> gt;
-    detail::forEachRow(path,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 4, "time x y theta", path, line);
-                           double yaw = v[3];
-                           if (!gt.empty())
-                           {
-                               requireIncreasing(gt.back().time, v[0], true, path, line);
-                               yaw = gt.back().pose.phi + wrapAngle(v[3] - gt.back().pose.phi);
-                           }
-                           gt.push_back({v[0], {v[1], v[2], yaw}});
-                       });
-    if (gt.empty()) throw std::runtime_error(path + ": no rows");
-    return gt;
-}
-
-std::vector<MeasurementRow> readMeasurements(const std::string& path)
-{
-    std::vector<MeasurementRow> rows;
-    detail::forEachRow(path,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 4, "time barcode range bearing", path, line);
-                           if (!rows.empty())
-                               requireIncreasing(rows.back().time, v[0], false, path, line);
-                           const long long barcode =
-                               integerIn(v[1], 0, 1000000, "barcode", path, line);
-                           if (!(v[2] > 0))
-                               throw std::runtime_error(at(path, line) + "range " + number(v[2]) +
-                                                        " m is not positive");
-                           rows.push_back({v[0], barcode, v[2], v[3], line});
-                       });
-    return rows;
 }
 
 /** Vicon pose at t, linear in x, y and the unwrapped yaw; t within the samples. */
@@ -336,9 +271,10 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
     {
         const std::string name = "Robot" + std::to_string(r);
         RobotData d;
-        d.odo = readVelocities(inDir(o.dir, name + "_Odometry.dat"));
-        d.vicon = readVicon(inDir(o.dir, name + "_Groundtruth.dat"));
-        d.measurements = readMeasurements(inDir(o.dir, name + "_Measurement.dat"));
+        d.odo = detail::readMrclamOdometry(inDir(o.dir, name + "_Odometry.dat"));
+        d.vicon = detail::readMrclamGroundtruth(inDir(o.dir, name + "_Groundtruth.dat"),
+                                                detail::MrclamYaw::Unwrapped);
+        d.measurements = detail::readMrclamMeasurements(inDir(o.dir, name + "_Measurement.dat"));
         robots.push_back(std::move(d));
     }
 

@@ -225,10 +225,7 @@ namespace
 {
 using detail::kMrclamRobots;
 
-struct Velocity
-{
-    double time, v, w;
-};
+using Velocity = detail::MrclamVelocity;
 
 /** Vicon pose at t by linear interpolation (shortest arc in yaw); t within the samples. */
 TPose2D interpolate(const std::vector<StampedPose>& gt, double t)
@@ -243,9 +240,9 @@ TPose2D interpolate(const std::vector<StampedPose>& gt, double t)
     return {a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
             wrapAngle(a.pose.phi + f * wrapAngle(b.pose.phi - a.pose.phi))};
 }
-}  // namespace
 
-MrclamImport importMrclam(const MrclamImportOptions& o)
+/** Throws std::invalid_argument naming the first of the options `o` out of its range. */
+void checkMrclamOptions(const MrclamImportOptions& o)
 {
     requireOption(o.robot >= 1 && o.robot <= kMrclamRobots,
                   "MRCLAM import: robot " + std::to_string(o.robot) + " is not in 1..5");
@@ -264,143 +261,138 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
     requireOption(std::isfinite(o.max_step_interval_s) && o.max_step_interval_s >= 0,
                   "MRCLAM import: max_step_interval_s must be >= 0");
     requireMotionModel(o.motion);
+}
 
-    MrclamImport out;
-    const std::string robot = "Robot" + std::to_string(o.robot);
+/** One robot's odometry and Vicon, and the span of time both cover. */
+struct MrclamTracks
+{
+    std::vector<Velocity> odo;    //!< times + odometry delay
+    std::vector<StampedPose> gt;  //!< Vicon, yaw wrapped
+    double spanStart, spanEnd;    //!< [s]
+};
 
-    const std::map<long long, int> subjectOf = detail::readMrclamBarcodes(o.dir);
-    std::vector<TrueLandmark> landmarks;  // world frame for now
-    for (const auto& l : detail::readMrclamLandmarks(o.dir))
-        landmarks.push_back({l.x, l.y, static_cast<int64_t>(l.subject)});
-
-    // Odometry and Vicon.
+/** The odometry (its times moved by the delay) and the Vicon poses of robot o.robot; throws
+ * when they do not overlap in time. */
+MrclamTracks readMrclamTracks(const MrclamImportOptions& o, const std::string& robot)
+{
+    MrclamTracks t;
     const std::string odoPath = inDir(o.dir, robot + "_Odometry.dat");
-    std::vector<Velocity> odo;
-    std::vector<double> odoTimes;
-    detail::forEachRow(odoPath,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 3, "time v w", odoPath, line);
-                           const double t = v[0] + o.odometry_delay_s;
-                           if (!odo.empty())
-                               requireIncreasing(odo.back().time, t, false, odoPath, line);
-                           odo.push_back({t, v[1], v[2]});
-                           odoTimes.push_back(t);
-                       });
-    if (odo.empty()) throw std::runtime_error(odoPath + ": no rows");
+    t.odo = detail::readMrclamOdometry(odoPath);
+    for (Velocity& v : t.odo) v.time += o.odometry_delay_s;
     const std::string gtPath = inDir(o.dir, robot + "_Groundtruth.dat");
-    std::vector<StampedPose> gt;
-    detail::forEachRow(gtPath,
-                       [&](const std::vector<double>& v, size_t line)
-                       {
-                           requireColumns(v, 4, "time x y theta", gtPath, line);
-                           if (!gt.empty())
-                               requireIncreasing(gt.back().time, v[0], true, gtPath, line);
-                           gt.push_back({v[0], {v[1], v[2], wrapAngle(v[3])}});
-                       });
-    if (gt.empty()) throw std::runtime_error(gtPath + ": no rows");
-    const double spanStart = std::max(odo.front().time, gt.front().time);
-    const double spanEnd = std::min(odo.back().time, gt.back().time);
-    if (!(spanStart <= spanEnd))
+    t.gt = detail::readMrclamGroundtruth(gtPath, detail::MrclamYaw::Wrapped);
+    t.spanStart = std::max(t.odo.front().time, t.gt.front().time);
+    t.spanEnd = std::min(t.odo.back().time, t.gt.back().time);
+    if (!(t.spanStart <= t.spanEnd))
         throw std::runtime_error(odoPath + ": odometry and " + gtPath + " do not overlap in time");
+    return t;
+}
 
-    // Measurements, one frame per distinct time inside the span.
-    const std::string measPath = inDir(o.dir, robot + "_Measurement.dat");
+/** A step (empty, not yet with its odometry) stamped `t` [s], its frame with an observation
+ * of the sensor that `o` describes. */
+Frame mrclamFrame(const MrclamImportOptions& o, double t)
+{
+    return makeFrame(t, "BARCODES", o.std_range_m, o.std_bearing_rad, o.max_range_m,
+                     o.field_of_view_rad);
+}
+
+/** The measurements of `measPath` inside `span` as steps of out.dataset, one per distinct time,
+ * each with the measurements it keeps; the counts of out. */
+void addMeasurementSteps(const MrclamImportOptions& o, const std::string& measPath,
+                         const std::map<long long, int>& subjectOf, const MrclamTracks& span,
+                         MrclamImport& out)
+{
     Dataset& d = out.dataset;
     Frame frame;
-    double lastTime = -std::numeric_limits<double>::infinity();
-    detail::forEachRow(
-        measPath,
-        [&](const std::vector<double>& v, size_t line)
-        {
-            requireColumns(v, 4, "time barcode range bearing", measPath, line);
-            const double t = v[0];
-            requireIncreasing(lastTime, t, false, measPath, line);
-            lastTime = t;
-            const long long barcode = integerIn(v[1], 0, 1000000, "barcode", measPath, line);
-            if (!(v[2] > 0))
-                throw std::runtime_error(at(measPath, line) + "range " + number(v[2]) +
-                                         " m is not positive");
-            const auto it = subjectOf.find(barcode);
-            const auto unknown = [&]
-            {
-                return at(measPath, line) + "barcode " + std::to_string(barcode) + " is not in " +
-                       inDir(o.dir, "Barcodes.dat");
-            };
-            if (it == subjectOf.end() && o.unknown_barcodes == UnknownBarcodePolicy::Error)
-                throw std::runtime_error(unknown());
-            if (t < spanStart || t > spanEnd)
-            {
-                out.measurementsOutsideSpan++;
-                return;
-            }
-            int32_t id = -1;
-            bool keep = true, landmark = false;
-            if (it == subjectOf.end())
-            {
-                out.unknownBarcodes++;
-                keep = o.unknown_barcodes == UnknownBarcodePolicy::Clutter;
-                out.warnings.push_back(unknown() + (keep ? " (kept as clutter)" : " (dropped)"));
-            }
-            else if (it->second <= kMrclamRobots)
-            {
-                out.robotMeasurements++;
-                keep = o.robots_as_clutter;
-            }
-            else
-            {
-                landmark = true;
-                id = o.hide_ids ? -1 : it->second;
-            }
-            if (d.steps.empty() || t != d.steps.back().time)
-            {
-                frame = makeFrame(t, "BARCODES", o.std_range_m, o.std_bearing_rad, o.max_range_m,
-                                  o.field_of_view_rad);
-                d.steps.push_back({t, nullptr, frame.frame});
-            }
-            if (!keep) return;
-            if (v[2] > o.max_range_m || std::abs(wrapAngle(v[3])) > o.field_of_view_rad / 2)
-            {
-                out.outsideSensorLimits++;
-                return;
-            }
-            if (landmark) out.landmarkMeasurements++;
-            addMeasurement(*frame.obs, v[2], v[3], id);
-        });
-    if (d.steps.empty())
-        throw std::runtime_error(measPath + ": no measurement between " + number(spanStart) +
-                                 " and " + number(spanEnd) + " s (odometry and Vicon span)");
-
-    // Odometry-only steps (empty frames) in long gaps between measurement times.
-    if (o.max_step_interval_s > 0)
+    for (const detail::MrclamMeasurement& m : detail::readMrclamMeasurements(measPath))
     {
-        std::vector<DatasetStep> filled;
-        for (const DatasetStep& s : d.steps)
+        const auto it = subjectOf.find(m.barcode);
+        const auto unknown = [&]
         {
-            if (!filled.empty())
-            {
-                const double t0 = filled.back().time, gap = s.time - t0;
-                if (!(gap / o.max_step_interval_s <= 1e6))
-                    throw std::runtime_error(measPath + ": a gap of " + number(gap) +
-                                             " s between measurements at " + number(t0) +
-                                             " s (corrupt time stamps?)");
-                const auto extra = static_cast<size_t>(std::ceil(gap / o.max_step_interval_s)) - 1;
-                for (size_t i = 1; i <= extra; i++)
-                {
-                    const double t = t0 + gap * static_cast<double>(i) / (extra + 1);
-                    filled.push_back({t, nullptr,
-                                      makeFrame(t, "BARCODES", o.std_range_m, o.std_bearing_rad,
-                                                o.max_range_m, o.field_of_view_rad)
-                                          .frame});
-                    out.odometryOnlySteps++;
-                }
-            }
-            filled.push_back(s);
+            return at(measPath, m.line) + "barcode " + std::to_string(m.barcode) + " is not in " +
+                   inDir(o.dir, "Barcodes.dat");
+        };
+        if (it == subjectOf.end() && o.unknown_barcodes == UnknownBarcodePolicy::Error)
+            throw std::runtime_error(unknown());
+        if (m.time < span.spanStart || m.time > span.spanEnd)
+        {
+            out.measurementsOutsideSpan++;
+            continue;
         }
-        d.steps = std::move(filled);
+        int32_t id = -1;
+        bool keep = true, landmark = false;
+        if (it == subjectOf.end())
+        {
+            out.unknownBarcodes++;
+            keep = o.unknown_barcodes == UnknownBarcodePolicy::Clutter;
+            out.warnings.push_back(unknown() + (keep ? " (kept as clutter)" : " (dropped)"));
+        }
+        else if (it->second <= kMrclamRobots)
+        {
+            out.robotMeasurements++;
+            keep = o.robots_as_clutter;
+        }
+        else
+        {
+            landmark = true;
+            id = o.hide_ids ? -1 : it->second;
+        }
+        if (d.steps.empty() || m.time != d.steps.back().time)
+        {
+            frame = mrclamFrame(o, m.time);
+            d.steps.push_back({m.time, nullptr, frame.frame});
+        }
+        if (!keep) continue;
+        if (m.range > o.max_range_m || std::abs(wrapAngle(m.bearing)) > o.field_of_view_rad / 2)
+        {
+            out.outsideSensorLimits++;
+            continue;
+        }
+        if (landmark) out.landmarkMeasurements++;
+        addMeasurement(*frame.obs, m.range, m.bearing, id);
     }
+    if (d.steps.empty())
+        throw std::runtime_error(measPath + ": no measurement between " + number(span.spanStart) +
+                                 " and " + number(span.spanEnd) + " s (odometry and Vicon span)");
+}
 
-    // Odometry increments, ground truth in the first step's frame.
+/** Odometry-only steps (empty frames) in the gaps between measurement times longer than
+ * o.max_step_interval_s, evenly spaced. */
+void fillLongGaps(const MrclamImportOptions& o, const std::string& measPath, MrclamImport& out)
+{
+    std::vector<DatasetStep> filled;
+    for (const DatasetStep& s : out.dataset.steps)
+    {
+        if (!filled.empty())
+        {
+            const double t0 = filled.back().time, gap = s.time - t0;
+            if (!(gap / o.max_step_interval_s <= 1e6))
+                throw std::runtime_error(measPath + ": a gap of " + number(gap) +
+                                         " s between measurements at " + number(t0) +
+                                         " s (corrupt time stamps?)");
+            const auto extra = static_cast<size_t>(std::ceil(gap / o.max_step_interval_s)) - 1;
+            for (size_t i = 1; i <= extra; i++)
+            {
+                const double t = t0 + gap * static_cast<double>(i) / (extra + 1);
+                filled.push_back({t, nullptr, mrclamFrame(o, t).frame});
+                out.odometryOnlySteps++;
+            }
+        }
+        filled.push_back(s);
+    }
+    out.dataset.steps = std::move(filled);
+}
+
+/** Each step's odometry increment; the true path, the landmarks and the Vicon reference in
+ * the first step's frame (out.origin). */
+void addOdometryAndTruth(const MrclamImportOptions& o, const MrclamTracks& tracks,
+                         const std::vector<TrueLandmark>& landmarks, MrclamImport& out)
+{
+    Dataset& d = out.dataset;
+    const std::vector<Velocity>& odo = tracks.odo;
+    const std::vector<StampedPose>& gt = tracks.gt;
+    std::vector<double> odoTimes;
+    for (const Velocity& v : odo) odoTimes.push_back(v.time);
     PiecewiseOdometry integrator(odoTimes);
     const auto piece = [&](size_t k, double dt) { return unicycleArc(odo[k].v, odo[k].w, dt); };
     out.origin = interpolate(gt, d.steps.front().time);
@@ -422,6 +414,23 @@ MrclamImport importMrclam(const MrclamImportOptions& o)
         if (p.time >= d.steps.front().time && p.time <= d.steps.back().time)
             vicon.push_back({p.time, between(out.origin, p.pose)});
     d.references.emplace_back("vicon", std::move(vicon));
+}
+}  // namespace
+
+MrclamImport importMrclam(const MrclamImportOptions& o)
+{
+    checkMrclamOptions(o);
+    MrclamImport out;
+    const std::string robot = "Robot" + std::to_string(o.robot);
+    const std::map<long long, int> subjectOf = detail::readMrclamBarcodes(o.dir);
+    std::vector<TrueLandmark> landmarks;  // world frame for now
+    for (const auto& l : detail::readMrclamLandmarks(o.dir))
+        landmarks.push_back({l.x, l.y, static_cast<int64_t>(l.subject)});
+    const MrclamTracks tracks = readMrclamTracks(o, robot);
+    const std::string measPath = inDir(o.dir, robot + "_Measurement.dat");
+    addMeasurementSteps(o, measPath, subjectOf, tracks, out);
+    if (o.max_step_interval_s > 0) fillLongGaps(o, measPath, out);
+    addOdometryAndTruth(o, tracks, landmarks, out);
     return out;
 }
 

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file mrclam_files.h
  * @brief Private helper: the UTIAS MRCLAM files that the importer and the calibration read
- * alike (Barcodes.dat, Landmark_Groundtruth.dat), with one-line errors naming file and line.
+ * alike (Barcodes.dat, Landmark_Groundtruth.dat and each robot's Odometry, Groundtruth and
+ * Measurement files), with one-line errors naming file and line.
  */
 #pragma once
 
+#include <acslam/data/Dataset.h>
+#include <acslam/filter/range_bearing.h>
+
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -66,5 +71,85 @@ inline std::vector<MrclamLandmark> readMrclamLandmarks(const std::string& dir)
                });
     if (out.empty()) throw std::runtime_error(path + ": no rows");
     return out;
+}
+
+/** One row of RobotN_Odometry.dat. */
+struct MrclamVelocity
+{
+    double time;  //!< [s], as published (no odometry delay added)
+    double v, w;  //!< forward [m/s] and angular [rad/s] velocity
+};
+
+/** RobotN_Odometry.dat at `path` in file order, times not going backwards. */
+inline std::vector<MrclamVelocity> readMrclamOdometry(const std::string& path)
+{
+    std::vector<MrclamVelocity> odo;
+    forEachRow(path,
+               [&](const std::vector<double>& v, size_t line)
+               {
+                   requireColumns(v, 3, "time v w", path, line);
+                   if (!odo.empty()) requireIncreasing(odo.back().time, v[0], false, path, line);
+                   odo.push_back({v[0], v[1], v[2]});
+               });
+    if (odo.empty()) throw std::runtime_error(path + ": no rows");
+    return odo;
+}
+
+/** How readMrclamGroundtruth() gives the Vicon yaw. */
+enum class MrclamYaw
+{
+    Wrapped,   //!< each yaw wrapped into (-pi, pi] (wrapAngle), as the importer's references
+    Unwrapped  //!< continuous: the first as in the file, each next the previous one plus the
+               //!< wrapped difference, so that linear interpolation turns the short way
+};
+
+/** RobotN_Groundtruth.dat (Vicon) at `path` in file order, times increasing, yaw as `yaw` says. */
+inline std::vector<StampedPose> readMrclamGroundtruth(const std::string& path, MrclamYaw yaw)
+{
+    std::vector<StampedPose> gt;
+    forEachRow(path,
+               [&](const std::vector<double>& v, size_t line)
+               {
+                   requireColumns(v, 4, "time x y theta", path, line);
+                   if (!gt.empty()) requireIncreasing(gt.back().time, v[0], true, path, line);
+                   double phi = v[3];
+                   if (yaw == MrclamYaw::Wrapped)
+                       phi = wrapAngle(v[3]);
+                   else if (!gt.empty())
+                       phi = gt.back().pose.phi + wrapAngle(v[3] - gt.back().pose.phi);
+                   gt.push_back({v[0], {v[1], v[2], phi}});
+               });
+    if (gt.empty()) throw std::runtime_error(path + ": no rows");
+    return gt;
+}
+
+/** One row of RobotN_Measurement.dat. */
+struct MrclamMeasurement
+{
+    double time;            //!< [s]
+    long long barcode;      //!< of the subject seen (Barcodes.dat)
+    double range, bearing;  //!< [m] (> 0), [rad] as in the file
+    size_t line;            //!< in the file, for errors
+};
+
+/** RobotN_Measurement.dat at `path` in file order (possibly none), times not going backwards,
+ * barcodes whole numbers, ranges positive. */
+inline std::vector<MrclamMeasurement> readMrclamMeasurements(const std::string& path)
+{
+    std::vector<MrclamMeasurement> rows;
+    double lastTime = -std::numeric_limits<double>::infinity();
+    forEachRow(path,
+               [&](const std::vector<double>& v, size_t line)
+               {
+                   requireColumns(v, 4, "time barcode range bearing", path, line);
+                   requireIncreasing(lastTime, v[0], false, path, line);
+                   lastTime = v[0];
+                   const long long barcode = integerIn(v[1], 0, 1000000, "barcode", path, line);
+                   if (!(v[2] > 0))
+                       throw std::runtime_error(at(path, line) + "range " + number(v[2]) +
+                                                " m is not positive");
+                   rows.push_back({v[0], barcode, v[2], v[3], line});
+               });
+    return rows;
 }
 }  // namespace acslam::detail
