@@ -229,9 +229,9 @@ std::vector<RangeBin> rangeBins(const std::vector<double>& edges, const std::vec
         out.push_back(rangeBin(edges[k], edges[k + 1], range, residual, trim));
     return out;
 }
-}  // namespace
 
-MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
+/** Throws std::invalid_argument naming the first of the options `o` out of its range. */
+void checkCalibrationOptions(const MrclamCalibrationOptions& o)
 {
     requireFolder(o.dir, "MRCLAM calibration");
     requireOption(!o.robots.empty(), "MRCLAM calibration: no robots given");
@@ -261,11 +261,11 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
                   "MRCLAM calibration: odometry_delay_s must be finite");
     requireOption(o.trim_sigmas > 0 && o.huber_sigmas > 0 && o.short_step_s > 0,
                   "MRCLAM calibration: trim_sigmas, huber_sigmas and short_step_s must be > 0");
+}
 
-    MrclamCalibration out;
-    out.options = o;
-    const auto subjectOf = detail::readMrclamBarcodes(o.dir);
-    const auto landmarks = readLandmarks(o.dir);
+/** The files of robots o.robots, Vicon yaw unwrapped (viconAt interpolates it linearly). */
+std::vector<RobotData> readRobots(const MrclamCalibrationOptions& o)
+{
     std::vector<RobotData> robots;
     for (const int r : o.robots)
     {
@@ -277,9 +277,26 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
         d.measurements = detail::readMrclamMeasurements(inDir(o.dir, name + "_Measurement.dat"));
         robots.push_back(std::move(d));
     }
+    return robots;
+}
 
-    // 1. Sensor noise against Vicon (sensor at the body origin).
-    std::vector<double> range, er, eb;
+/** The landmark measurements' ranges and residuals (measured minus Vicon-predicted). */
+struct SensorResiduals
+{
+    std::vector<double> range, er, eb;  //!< [m], range [m] and bearing [rad] residuals
+};
+
+/** Sensor noise against Vicon (sensor at the body origin): each landmark measurement's
+ * residuals, into out.residuals too, and each robot's counts into out.counts. */
+SensorResiduals sensorResiduals(const MrclamCalibrationOptions& o,
+                                const std::vector<RobotData>& robots,
+                                const std::map<long long, int>& subjectOf,
+                                const std::map<int, Vector2>& landmarks, MrclamCalibration& out)
+{
+    SensorResiduals res;
+    std::vector<double>& range = res.range;
+    std::vector<double>& er = res.er;
+    std::vector<double>& eb = res.eb;
     for (size_t i = 0; i < robots.size(); i++)
     {
         const RobotData& d = robots[i];
@@ -320,104 +337,125 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
         }
         out.counts.push_back(c);
     }
-    {
-        // Consecutive measurements of one landmark by one robot, at most the lag apart.
-        std::map<std::pair<int, int>, const MrclamResidual*> last;
-        std::vector<double> r0, r1, b0, b1;
-        for (const MrclamResidual& e : out.residuals)
-        {
-            const MrclamResidual*& prev = last[{e.robot, e.subject}];
-            if (prev && e.time - prev->time <= o.correlation_lag_s && e.time > prev->time)
-            {
-                r0.push_back(prev->range_error), r1.push_back(e.range_error);
-                b0.push_back(prev->bearing_error), b1.push_back(e.bearing_error);
-            }
-            prev = &e;
-        }
-        const auto corr = [](const std::vector<double>& a, const std::vector<double>& b)
-        {
-            const double n = static_cast<double>(a.size());
-            if (a.size() < 2) return kNaN;
-            double ma = 0, mb = 0;
-            for (size_t i = 0; i < a.size(); i++) ma += a[i] / n, mb += b[i] / n;
-            double sab = 0, saa = 0, sbb = 0;
-            for (size_t i = 0; i < a.size(); i++)
-            {
-                sab += (a[i] - ma) * (b[i] - mb);
-                saa += (a[i] - ma) * (a[i] - ma);
-                sbb += (b[i] - mb) * (b[i] - mb);
-            }
-            return sab / std::sqrt(saa * sbb);
-        };
-        out.lag_pairs = r0.size();
-        out.range_lag_correlation = corr(r0, r1);
-        out.bearing_lag_correlation = corr(b0, b1);
-    }
-    out.rangeAll = rangeBin(-std::numeric_limits<double>::infinity(),
-                            std::numeric_limits<double>::infinity(), range, er, o.trim_sigmas);
-    out.coarse = rangeBins(o.coarse_bins_m, range, er, o.trim_sigmas);
-    out.fine = rangeBins(o.fine_bins_m, range, er, o.trim_sigmas);
-    {
-        // Weighted least squares of robust sigma on mean range over the fine bins.
-        double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-        for (const auto& b : out.fine)
-            if (b.residual.count > 0)
-            {
-                const auto w = static_cast<double>(b.residual.count);
-                sw += w;
-                sx += w * b.mean_range_m;
-                sy += w * b.residual.robust_sigma;
-                sxx += w * b.mean_range_m * b.mean_range_m;
-                sxy += w * b.mean_range_m * b.residual.robust_sigma;
-            }
-        const double det = sw * sxx - sx * sx;
-        out.sigma_r_b = det > 0 ? (sw * sxy - sx * sy) / det : kNaN;
-        out.sigma_r_a_m = det > 0 ? (sy - out.sigma_r_b * sx) / sw : kNaN;
-    }
-    out.bearing = describe(eb, o.trim_sigmas);
-    {
-        size_t n3 = 0, n5 = 0, n10 = 0;
-        for (const double e : eb)
-        {
-            const double z = std::abs(e - out.bearing.median) / out.bearing.robust_sigma;
-            n3 += z > 3;
-            n5 += z > 5;
-            n10 += z > 10;
-        }
-        const auto n = static_cast<double>(std::max<size_t>(eb.size(), 1));
-        out.beyond3 = static_cast<double>(n3) / n;
-        out.beyond5 = static_cast<double>(n5) / n;
-        out.beyond10 = static_cast<double>(n10) / n;
-    }
-    if (!eb.empty() && std::isfinite(out.sigma_r_a_m))
-    {
-        // Bivariate Student-t, scale diag(1, 1), of the normalized residuals; the Jacobian of
-        // the normalization keeps it a log-likelihood of the residuals themselves.
-        std::vector<double> dofs = o.t_dofs;
-        dofs.push_back(std::numeric_limits<double>::infinity());
-        const double sb = std::max(out.bearing.robust_sigma, 1e-9);
-        double bestLogLik = -std::numeric_limits<double>::infinity();
-        for (const double dof : dofs)
-        {
-            double sum = 0;
-            for (size_t k = 0; k < er.size(); k++)
-            {
-                const double sr = std::max(out.sigma_r_a_m + out.sigma_r_b * range[k], 1e-3);
-                const double q = squared(er[k] / sr) + squared(eb[k] / sb);
-                sum += -std::log(2 * M_PI * sr * sb) -
-                       (std::isinf(dof) ? q / 2 : (dof + 2) / 2 * std::log1p(q / dof));
-            }
-            const double mean = sum / static_cast<double>(er.size());
-            out.tLogLikelihood.emplace_back(dof, mean);
-            if (mean > bestLogLik)
-            {
-                bestLogLik = mean;
-                out.best_dof = dof;
-            }
-        }
-    }
+    return res;
+}
 
-    // 2. Odometry model: steps as importMrclam() makes them.
+/** Pearson's correlation of a and b (same size); NaN below two pairs. */
+double correlation(const std::vector<double>& a, const std::vector<double>& b)
+{
+    const double n = static_cast<double>(a.size());
+    if (a.size() < 2) return kNaN;
+    double ma = 0, mb = 0;
+    for (size_t i = 0; i < a.size(); i++) ma += a[i] / n, mb += b[i] / n;
+    double sab = 0, saa = 0, sbb = 0;
+    for (size_t i = 0; i < a.size(); i++)
+    {
+        sab += (a[i] - ma) * (b[i] - mb);
+        saa += (a[i] - ma) * (a[i] - ma);
+        sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+}
+
+/** The correlation of the residuals of consecutive measurements of one landmark by one robot,
+ * at most o.correlation_lag_s apart. */
+void fitLagCorrelation(const MrclamCalibrationOptions& o, MrclamCalibration& out)
+{
+    std::map<std::pair<int, int>, const MrclamResidual*> last;
+    std::vector<double> r0, r1, b0, b1;
+    for (const MrclamResidual& e : out.residuals)
+    {
+        const MrclamResidual*& prev = last[{e.robot, e.subject}];
+        if (prev && e.time - prev->time <= o.correlation_lag_s && e.time > prev->time)
+        {
+            r0.push_back(prev->range_error), r1.push_back(e.range_error);
+            b0.push_back(prev->bearing_error), b1.push_back(e.bearing_error);
+        }
+        prev = &e;
+    }
+    out.lag_pairs = r0.size();
+    out.range_lag_correlation = correlation(r0, r1);
+    out.bearing_lag_correlation = correlation(b0, b1);
+}
+
+/** The range sigma line sigma_r = a + b r: weighted least squares of robust sigma on mean range
+ * over the fine bins. */
+void fitRangeSigmaLine(MrclamCalibration& out)
+{
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& b : out.fine)
+        if (b.residual.count > 0)
+        {
+            const auto w = static_cast<double>(b.residual.count);
+            sw += w;
+            sx += w * b.mean_range_m;
+            sy += w * b.residual.robust_sigma;
+            sxx += w * b.mean_range_m * b.mean_range_m;
+            sxy += w * b.mean_range_m * b.residual.robust_sigma;
+        }
+    const double det = sw * sxx - sx * sx;
+    out.sigma_r_b = det > 0 ? (sw * sxy - sx * sy) / det : kNaN;
+    out.sigma_r_a_m = det > 0 ? (sy - out.sigma_r_b * sx) / sw : kNaN;
+}
+
+/** The shares of bearing residuals beyond 3, 5 and 10 robust sigma of their median. */
+void countBearingTails(const std::vector<double>& eb, MrclamCalibration& out)
+{
+    size_t n3 = 0, n5 = 0, n10 = 0;
+    for (const double e : eb)
+    {
+        const double z = std::abs(e - out.bearing.median) / out.bearing.robust_sigma;
+        n3 += z > 3;
+        n5 += z > 5;
+        n10 += z > 10;
+    }
+    const auto n = static_cast<double>(std::max<size_t>(eb.size(), 1));
+    out.beyond3 = static_cast<double>(n3) / n;
+    out.beyond5 = static_cast<double>(n5) / n;
+    out.beyond10 = static_cast<double>(n10) / n;
+}
+
+/** The mean log-likelihood of bivariate Student-t (and Gaussian) fits of the normalized
+ * residuals, and the best dof. */
+void fitStudentT(const MrclamCalibrationOptions& o, const SensorResiduals& res,
+                 MrclamCalibration& out)
+{
+    const std::vector<double>& range = res.range;
+    const std::vector<double>& er = res.er;
+    const std::vector<double>& eb = res.eb;
+    if (eb.empty() || !std::isfinite(out.sigma_r_a_m)) return;
+    // Bivariate Student-t, scale diag(1, 1), of the normalized residuals; the Jacobian of
+    // the normalization keeps it a log-likelihood of the residuals themselves.
+    std::vector<double> dofs = o.t_dofs;
+    dofs.push_back(std::numeric_limits<double>::infinity());
+    const double sb = std::max(out.bearing.robust_sigma, 1e-9);
+    double bestLogLik = -std::numeric_limits<double>::infinity();
+    for (const double dof : dofs)
+    {
+        double sum = 0;
+        for (size_t k = 0; k < er.size(); k++)
+        {
+            const double sr = std::max(out.sigma_r_a_m + out.sigma_r_b * range[k], 1e-3);
+            const double q = squared(er[k] / sr) + squared(eb[k] / sb);
+            sum += -std::log(2 * M_PI * sr * sb) -
+                   (std::isinf(dof) ? q / 2 : (dof + 2) / 2 * std::log1p(q / dof));
+        }
+        const double mean = sum / static_cast<double>(er.size());
+        out.tLogLikelihood.emplace_back(dof, mean);
+        if (mean > bestLogLik)
+        {
+            bestLogLik = mean;
+            out.best_dof = dof;
+        }
+    }
+}
+
+/** The odometry model fitted to steps as importMrclam() makes them; returns each robot's step
+ * times. */
+std::vector<std::vector<double>> fitOdometryModel(const MrclamCalibrationOptions& o,
+                                                  const std::vector<RobotData>& robots,
+                                                  MrclamCalibration& out)
+{
     std::vector<StepResidual> steps, shortSteps;
     std::vector<std::vector<double>> stepTimes;
     for (const RobotData& d : robots)
@@ -443,9 +481,14 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
     out.motionShort = fitMotionModel(shortSteps, o.huber_sigmas);
     out.importer.model = mrclamMotionModel().gaussianModel;
     if (!steps.empty()) fillShares(steps, out.importer);
+    return stepTimes;
+}
 
-    // 3. Odometry delay: heading residuals over the same steps, those inside the odometry span
-    // at every delay.
+/** The odometry delay: heading residuals at each of o.delays_s over the steps `stepTimes`,
+ * those inside the odometry span at every delay. */
+void fitOdometryDelay(const MrclamCalibrationOptions& o, const std::vector<RobotData>& robots,
+                      const std::vector<std::vector<double>>& stepTimes, MrclamCalibration& out)
+{
     const double minDelay = *std::min_element(o.delays_s.begin(), o.delays_s.end());
     const double maxDelay = *std::max_element(o.delays_s.begin(), o.delays_s.end());
     std::vector<std::vector<double>> delayTimes;
@@ -481,6 +524,36 @@ MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
         row.all = describe(all);
         out.delays.push_back(std::move(row));
     }
+}
+}  // namespace
+
+MrclamCalibration calibrateMrclam(const MrclamCalibrationOptions& o)
+{
+    checkCalibrationOptions(o);
+    MrclamCalibration out;
+    out.options = o;
+    const auto subjectOf = detail::readMrclamBarcodes(o.dir);
+    const auto landmarks = readLandmarks(o.dir);
+    const std::vector<RobotData> robots = readRobots(o);
+
+    // 1. Sensor noise against Vicon.
+    const SensorResiduals res = sensorResiduals(o, robots, subjectOf, landmarks, out);
+    const std::vector<double>& range = res.range;
+    const std::vector<double>& er = res.er;
+    const std::vector<double>& eb = res.eb;
+    fitLagCorrelation(o, out);
+    out.rangeAll = rangeBin(-std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::infinity(), range, er, o.trim_sigmas);
+    out.coarse = rangeBins(o.coarse_bins_m, range, er, o.trim_sigmas);
+    out.fine = rangeBins(o.fine_bins_m, range, er, o.trim_sigmas);
+    fitRangeSigmaLine(out);
+    out.bearing = describe(eb, o.trim_sigmas);
+    countBearingTails(eb, out);
+    fitStudentT(o, res, out);
+
+    // 2. Odometry model, 3. odometry delay.
+    const std::vector<std::vector<double>> stepTimes = fitOdometryModel(o, robots, out);
+    fitOdometryDelay(o, robots, stepTimes, out);
     return out;
 }
 
@@ -508,15 +581,10 @@ std::vector<std::string> motionRow(const std::string& name, const MotionModelFit
             percent(f.within2xy),
             percent(f.within2phi)};
 }
-}  // namespace
 
-std::string toMarkdown(const MrclamCalibration& r)
+/** The measurement counts per robot and in all. */
+std::string countsTable(const MrclamCalibration& r)
 {
-    const auto& o = r.options;
-    std::string robots;
-    for (const int k : o.robots) robots += (robots.empty() ? "" : ",") + std::to_string(k);
-    std::string s = "## UTIAS MRCLAM calibration: " + o.dir + ", robots " + robots + "\n\n";
-
     Table counts(
         "Measurements: landmark ones used; other robots, unknown barcodes and times "
         "outside the Vicon span skipped",
@@ -533,8 +601,13 @@ std::string toMarkdown(const MrclamCalibration& r)
     }
     counts.row({"all", std::to_string(total.landmark), std::to_string(total.robots),
                 std::to_string(total.unknown), std::to_string(total.outsideSpan)});
-    s += counts.str();
+    return counts.str();
+}
 
+/** The range residuals by range bin. */
+std::string rangesTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
     const std::string trim = fixed(o.trim_sigmas, 0);
     Table ranges("Range residual (measured minus Vicon-predicted) [m] by measured range",
                  {"range bin [m]", "count", "mean range [m]", "median bias", "robust sigma", "std",
@@ -548,8 +621,13 @@ std::string toMarkdown(const MrclamCalibration& r)
     addBin("all", r.rangeAll);
     for (const auto* bins : {&r.coarse, &r.fine})
         for (const auto& b : *bins) addBin(fixed(b.lo, 1) + " - " + fixed(b.hi, 1), b);
-    s += ranges.str();
+    return ranges.str();
+}
 
+/** The range sigma line fitted to the bins. */
+std::string rangeLineTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
     Table line(
         "Range sigma line sigma_r = a + b r: least squares on the robust sigmas of the "
         "bins " +
@@ -557,8 +635,14 @@ std::string toMarkdown(const MrclamCalibration& r)
             " m at their mean range, weighted by count",
         {"a [m]", "b [m/m]"});
     line.row({fixed(r.sigma_r_a_m, 4), fixed(r.sigma_r_b, 4)});
-    s += line.str();
+    return line.str();
+}
 
+/** The bearing residuals and their tails. */
+std::string bearingTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
+    const std::string trim = fixed(o.trim_sigmas, 0);
     Table bearing(
         "Bearing residual (measured minus Vicon-predicted) [deg]",
         {"count", "median bias", "robust sigma", "std", "std within " + trim + " robust sigma",
@@ -568,8 +652,13 @@ std::string toMarkdown(const MrclamCalibration& r)
                  fixed(mrpt::RAD2DEG(r.bearing.stddev), 3),
                  fixed(mrpt::RAD2DEG(r.bearing.trimmed_std), 3), percent(r.beyond3, 2),
                  percent(r.beyond5, 2), percent(r.beyond10, 2)});
-    s += bearing.str();
+    return bearing.str();
+}
 
+/** The correlation of consecutive residuals. */
+std::string lagTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
     Table lag(
         "Correlation of the residuals of consecutive measurements of one landmark by one "
         "robot at most " +
@@ -577,8 +666,12 @@ std::string toMarkdown(const MrclamCalibration& r)
         {"pairs", "range", "bearing"});
     lag.row({std::to_string(r.lag_pairs), fixed(r.range_lag_correlation, 3),
              fixed(r.bearing_lag_correlation, 3)});
-    s += lag.str();
+    return lag.str();
+}
 
+/** The Student-t fits' log-likelihoods. */
+std::string studentTTable(const MrclamCalibration& r)
+{
     Table t(
         "Bivariate Student-t of the residuals normalized by (sigma_r(r), robust bearing "
         "sigma), scale diag(1, 1): mean log-likelihood per measurement",
@@ -588,8 +681,13 @@ std::string toMarkdown(const MrclamCalibration& r)
     for (const auto& [dof, ll] : r.tLogLikelihood)
         t.row({dofName(dof) + (dof == r.best_dof ? " (best)" : ""), fixed(ll, 4),
                fixed(ll - bestLogLik, 4)});
-    s += t.str();
+    return t.str();
+}
 
+/** The fitted and the importer's odometry models. */
+std::string motionTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
     Table motion(
         "Odometry model (MRPT Gaussian) fitted to Vicon minus odometry increments "
         "between step times (odometry delay " +
@@ -601,8 +699,13 @@ std::string toMarkdown(const MrclamCalibration& r)
     motion.row(motionRow("all, fitted", r.motion));
     motion.row(motionRow("<= " + fixed(o.short_step_s, 2) + " s, fitted", r.motionShort));
     motion.row(motionRow("all, mrclamMotionModel()", r.importer));
-    s += motion.str();
+    return motion.str();
+}
 
+/** The heading residuals at each odometry delay, and the best delays. */
+std::string delayTable(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
     std::vector<std::string> columns{"delay [s]"};
     for (const int k : o.robots) columns.push_back("robot " + std::to_string(k));
     columns.push_back("all");
@@ -637,8 +740,18 @@ std::string toMarkdown(const MrclamCalibration& r)
         best.push_back(fixed(r.delays[bestStd[c]].delay_s, 2) + " / " +
                        fixed(r.delays[bestRobust[c]].delay_s, 2));
     delay.row(best);
-    s += delay.str();
-    return s;
+    return delay.str();
+}
+}  // namespace
+
+std::string toMarkdown(const MrclamCalibration& r)
+{
+    const auto& o = r.options;
+    std::string robots;
+    for (const int k : o.robots) robots += (robots.empty() ? "" : ",") + std::to_string(k);
+    std::string s = "## UTIAS MRCLAM calibration: " + o.dir + ", robots " + robots + "\n\n";
+    return s + countsTable(r) + rangesTable(r) + rangeLineTable(r) + bearingTable(r) + lagTable(r) +
+           studentTTable(r) + motionTable(r) + delayTable(r);
 }
 
 void writeResiduals(const MrclamCalibration& c, const std::string& path)
