@@ -262,19 +262,21 @@ bool wideRange(const std::vector<Series>& series)
     const auto [lowest, highest] = peaks(series);
     return highest > 10 * lowest;
 }
-}  // namespace
-
-std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
-                         const std::string& reference)
+/** The runs of the runs.csv files read back: datasets and methods in order of appearance, the
+ * statistics of each column per dataset and method, the notes, and the rows themselves. */
+struct RunRecords
 {
-    namespace fs = std::filesystem;
-    fs::create_directories(outDir);
-    // Runs, checked for duplicates; datasets and methods in order of appearance.
     std::vector<std::string> datasets, methods;
-    std::map<std::string, std::map<std::string, std::map<std::string, Stat>>> stats;
-    std::map<std::string, std::string> notes;
+    Stats stats;
+    std::map<std::string, std::string> notes;  //!< by "dataset|method"
+    std::vector<std::vector<std::string>> rows;
+};
+
+/** runs.csv of each of `inputDirs`, checked for duplicate runs. */
+RunRecords readRuns(const std::vector<std::string>& inputDirs)
+{
+    RunRecords r;
     std::set<std::string> seen;
-    std::vector<std::vector<std::string>> allRuns;
     for (const auto& dir : inputDirs)
     {
         const std::string path = dir + "/runs.csv";
@@ -287,56 +289,60 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
             if (!seen.insert(key).second)
                 throw std::runtime_error(path + ": run " + row[0] + " / " + row[1] + " / seed " +
                                          row[2] + " is also in another input (overlapping shards)");
-            if (std::find(datasets.begin(), datasets.end(), row[0]) == datasets.end())
-                datasets.push_back(row[0]);
-            if (std::find(methods.begin(), methods.end(), row[1]) == methods.end())
-                methods.push_back(row[1]);
+            if (std::find(r.datasets.begin(), r.datasets.end(), row[0]) == r.datasets.end())
+                r.datasets.push_back(row[0]);
+            if (std::find(r.methods.begin(), r.methods.end(), row[1]) == r.methods.end())
+                r.methods.push_back(row[1]);
             for (size_t i = 3; i + 1 < kRunColumns.size(); i++)
-                stats[row[0]][row[1]][kRunColumns[i]].add(toDouble(row[i]));
+                r.stats[row[0]][row[1]][kRunColumns[i]].add(toDouble(row[i]));
             // Landmark counts mean nothing without landmarks to compare with (none matched or
             // missed), in place or after the map fit.
-            auto& st = stats[row[0]][row[1]];
+            auto& st = r.stats[row[0]][row[1]];
             for (const std::string prefix : {"landmarks_", "map_fit_"})
                 if (toDouble(row[runColumn(prefix + "matched")]) +
                         toDouble(row[runColumn(prefix + "missed")]) ==
                     0)
                     for (const char* k : {"matched", "missed", "spurious"})
                         st[prefix + k].v.pop_back();
-            if (!row.back().empty()) notes[row[0] + "|" + row[1]] = row.back();
-            allRuns.push_back(row);
+            if (!row.back().empty()) r.notes[row[0] + "|" + row[1]] = row.back();
+            r.rows.push_back(row);
         }
     }
-    // runs.csv of the merged set (sorted), unless writing onto the only input.
-    std::sort(allRuns.begin(), allRuns.end(),
+    return r;
+}
+
+/** `rows` sorted by dataset, method and seed. */
+void sortRuns(std::vector<std::vector<std::string>>& rows)
+{
+    std::sort(rows.begin(), rows.end(),
               [](const auto& a, const auto& b)
               {
                   return std::tie(a[0], a[1]) < std::tie(b[0], b[1]) ||
                          (std::tie(a[0], a[1]) == std::tie(b[0], b[1]) &&
                           std::stoul(a[2]) < std::stoul(b[2]));
               });
-    const bool sameDir = inputDirs.size() == 1 && fs::equivalent(inputDirs[0], outDir);
-    if (!sameDir)
+}
+
+/** Per-step series of one method on one dataset over the seeds: error of every method
+ * (Fig. 3), ACSLAM's particles and ESS, the filter's own 2 sigma (the consistency figure). */
+struct PerStep
+{
+    std::vector<Stat> error, particles, ess, twoSigma;
+    void grow(size_t k)
     {
-        fs::remove(fs::path(outDir) / "runs.csv");
-        appendCsv(outDir + "/runs.csv", kRunColumns, allRuns);
-        writeFile(outDir + "/reference.txt", reference + "\n");
+        if (error.size() <= k)
+            error.resize(k + 1), particles.resize(k + 1), ess.resize(k + 1), twoSigma.resize(k + 1);
     }
+};
+using PerSteps = std::map<std::string, std::map<std::string, PerStep>>;  //!< dataset, method
 
-    const std::string loc = writeTables(stats, datasets, methods, notes, reference, outDir);
-
-    // Per-step series: error of every method (Fig. 3), ACSLAM's particles and ESS, the
-    // filter's own 2 sigma (the consistency figure).
-    struct PerStep
-    {
-        std::vector<Stat> error, particles, ess, twoSigma;
-        void grow(size_t k)
-        {
-            if (error.size() <= k)
-                error.resize(k + 1), particles.resize(k + 1), ess.resize(k + 1),
-                    twoSigma.resize(k + 1);
-        }
-    };
-    std::map<std::string, std::map<std::string, PerStep>> per;
+/** steps.csv of each of `inputDirs` as PerSteps; unless `sameDir`, their rows merged into
+ * outDir's steps.csv. */
+PerSteps readSteps(const std::vector<std::string>& inputDirs, const std::string& outDir,
+                   bool sameDir)
+{
+    namespace fs = std::filesystem;
+    PerSteps per;
     std::vector<std::vector<std::string>> allSteps;
     for (const auto& dir : inputDirs)
     {
@@ -376,103 +382,160 @@ std::string renderReport(const std::vector<std::string>& inputDirs, const std::s
         fs::remove(fs::path(outDir) / "steps.csv");
         appendCsv(outDir + "/steps.csv", kStepColumns, allSteps);
     }
-    for (const auto& d : datasets)
+    return per;
+}
+
+/** The per-step figures' series of one dataset. */
+struct DatasetSeries
+{
+    std::vector<Series> err, counts, consistency;
+};
+
+/** The series of dataset d: each method's error, its error and 2 sigma, its particle count. */
+DatasetSeries datasetSeries(const std::string& d, const std::vector<std::string>& methods,
+                            Stats& stats, PerSteps& per)
+{
+    DatasetSeries out;
+    std::vector<Series>& err = out.err;
+    std::vector<Series>& counts = out.counts;
+    std::vector<Series>& consistency = out.consistency;
+    for (const auto& m : methods)
     {
-        std::vector<Series> err, counts, consistency;
-        for (const auto& m : methods)
+        if (!per[d].count(m)) continue;
+        const auto& ps = per[d][m];
+        Series s;
+        s.label = m;
+        for (const auto& e : ps.error)
         {
-            if (!per[d].count(m)) continue;
-            const auto& ps = per[d][m];
-            Series s;
-            s.label = m;
-            for (const auto& e : ps.error)
-            {
-                s.mean.push_back(e.mean());
-                s.low.push_back(e.min());
-                s.high.push_back(e.max());
-            }
-            s.bandLabel =
-                "min..max over " + std::to_string(stats[d][m]["steps"].v.size()) + " seeds";
-            err.push_back(s);
-            // Every method with a covariance: its mean error and its mean 2 sigma, in its Fig. 3
-            // colour, the 2 sigma dashed (dotted where colours repeat and its error is dashed).
-            if (std::any_of(ps.twoSigma.begin(), ps.twoSigma.end(),
-                            [](const Stat& k) { return !k.v.empty(); }))
-            {
-                const int colour = int(err.size() - 1);
-                Series e, sigma;
-                e.label = m + " error";
-                sigma.label = m + " 2 sigma";
-                for (size_t k = 0; k < ps.error.size(); k++)
-                {
-                    e.mean.push_back(ps.error[k].mean());
-                    sigma.mean.push_back(ps.twoSigma[k].mean());
-                }
-                e.colour = sigma.colour = colour;
-                sigma.style =
-                    size_t(colour) / kSeriesColours == 1 ? LineStyle::Dotted : LineStyle::Dashed;
-                consistency.push_back(e);
-                consistency.push_back(sigma);
-            }
-            // The count of every method whose count changes (a count rule), and ACSLAM's ESS.
-            if (stats[d][m]["min_particles"].min() < stats[d][m]["max_particles"].max() ||
-                m == "ACSLAM")
-            {
-                Series count;
-                count.label = m + " particles";
-                for (const auto& k : ps.particles) count.mean.push_back(k.mean());
-                counts.push_back(count);
-            }
-            if (m == "ACSLAM")
-            {
-                Series ess;
-                ess.label = "ACSLAM ESS after weighting";
-                for (const auto& k : ps.ess) ess.mean.push_back(k.mean());
-                counts.push_back(ess);
-            }
+            s.mean.push_back(e.mean());
+            s.low.push_back(e.min());
+            s.high.push_back(e.max());
         }
-        if (!counts.empty())
-            drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles",
-                         counts, outDir + "/fig_particles_" + fileSafe(d) + ".png");
-        const bool logError = wideRange(err);
-        drawLinePlot("Localization error per step, " + d, "step",
-                     logError ? "position error [m], log scale" : "position error [m]", err,
-                     outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png", 900, 500,
-                     AxisScale::Linear, logError ? AxisScale::Log : AxisScale::Linear);
-        // Whether each filter's stated uncertainty holds its error (the error below its 2
-        // sigma). On a log axis, three decades below the highest peak at most: a 2 sigma that
-        // collapses (FastSLAM1's particles all alike, 1e-8 m) runs off the bottom instead of
-        // squashing the other curves.
-        if (!consistency.empty())
+        s.bandLabel = "min..max over " + std::to_string(stats[d][m]["steps"].v.size()) + " seeds";
+        err.push_back(s);
+        // Every method with a covariance: its mean error and its mean 2 sigma, in its Fig. 3
+        // colour, the 2 sigma dashed (dotted where colours repeat and its error is dashed).
+        if (std::any_of(ps.twoSigma.begin(), ps.twoSigma.end(),
+                        [](const Stat& k) { return !k.v.empty(); }))
         {
-            const bool log = wideRange(consistency);
-            drawLinePlot(
-                "Error and the filter's 2 sigma per step (mean over seeds), " + d, "step",
-                log ? "position error, 2 sigma [m], log scale" : "position error, 2 sigma [m]",
-                consistency, outDir + "/fig_consistency_" + fileSafe(d) + ".png", 900, 500,
-                AxisScale::Linear, log ? AxisScale::Log : AxisScale::Linear,
-                1e-3 * peaks(consistency).second);
-        }
-        drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
-                     "filter CPU of a run [s], log scale", "position RMSE [m]",
-                     accuracyAgainstCpu(stats[d], methods),
-                     outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png", 900, 500,
-                     AxisScale::Log);
-        for (const auto& m : methods)
-            for (const auto& dir : inputDirs)
+            const int colour = int(err.size() - 1);
+            Series e, sigma;
+            e.label = m + " error";
+            sigma.label = m + " 2 sigma";
+            for (size_t k = 0; k < ps.error.size(); k++)
             {
-                const std::string map = dir + "/maps/" + fileSafe(d) + "__" + fileSafe(m) + ".txt";
-                if (!mrpt::system::fileExists(map)) continue;
-                drawMapFigure(loadMapFigure(map),
-                              outDir + "/fig2_" + fileSafe(d) + "_" + fileSafe(m) + ".png");
-                if (!sameDir)
-                {
-                    fs::create_directories(fs::path(outDir) / "maps");
-                    fs::copy_file(map, fs::path(outDir) / "maps" / fs::path(map).filename(),
-                                  fs::copy_options::overwrite_existing);
-                }
-                break;
+                e.mean.push_back(ps.error[k].mean());
+                sigma.mean.push_back(ps.twoSigma[k].mean());
             }
+            e.colour = sigma.colour = colour;
+            sigma.style =
+                size_t(colour) / kSeriesColours == 1 ? LineStyle::Dotted : LineStyle::Dashed;
+            consistency.push_back(e);
+            consistency.push_back(sigma);
+        }
+        // The count of every method whose count changes (a count rule), and ACSLAM's ESS.
+        if (stats[d][m]["min_particles"].min() < stats[d][m]["max_particles"].max() ||
+            m == "ACSLAM")
+        {
+            Series count;
+            count.label = m + " particles";
+            for (const auto& k : ps.particles) count.mean.push_back(k.mean());
+            counts.push_back(count);
+        }
+        if (m == "ACSLAM")
+        {
+            Series ess;
+            ess.label = "ACSLAM ESS after weighting";
+            for (const auto& k : ps.ess) ess.mean.push_back(k.mean());
+            counts.push_back(ess);
+        }
+    }
+    return out;
+}
+
+/** The per-step figures (particles, Fig. 3, consistency) and the accuracy against CPU figure of
+ * dataset d into outDir. */
+void drawDatasetFigures(const std::string& d, const std::vector<std::string>& methods, Stats& stats,
+                        PerSteps& per, const std::string& outDir)
+{
+    const DatasetSeries series = datasetSeries(d, methods, stats, per);
+    const std::vector<Series>& err = series.err;
+    const std::vector<Series>& counts = series.counts;
+    const std::vector<Series>& consistency = series.consistency;
+    if (!counts.empty())
+        drawLinePlot("Particle count per step (mean over seeds), " + d, "step", "particles", counts,
+                     outDir + "/fig_particles_" + fileSafe(d) + ".png");
+    const bool logError = wideRange(err);
+    drawLinePlot("Localization error per step, " + d, "step",
+                 logError ? "position error [m], log scale" : "position error [m]", err,
+                 outDir + "/fig3_error_vs_step_" + fileSafe(d) + ".png", 900, 500,
+                 AxisScale::Linear, logError ? AxisScale::Log : AxisScale::Linear);
+    // Whether each filter's stated uncertainty holds its error (the error below its 2
+    // sigma). On a log axis, three decades below the highest peak at most: a 2 sigma that
+    // collapses (FastSLAM1's particles all alike, 1e-8 m) runs off the bottom instead of
+    // squashing the other curves.
+    if (!consistency.empty())
+    {
+        const bool log = wideRange(consistency);
+        drawLinePlot("Error and the filter's 2 sigma per step (mean over seeds), " + d, "step",
+                     log ? "position error, 2 sigma [m], log scale" : "position error, 2 sigma [m]",
+                     consistency, outDir + "/fig_consistency_" + fileSafe(d) + ".png", 900, 500,
+                     AxisScale::Linear, log ? AxisScale::Log : AxisScale::Linear,
+                     1e-3 * peaks(consistency).second);
+    }
+    drawLinePlot("Position RMSE against filter CPU (mean +-1 std over seeds), " + d,
+                 "filter CPU of a run [s], log scale", "position RMSE [m]",
+                 accuracyAgainstCpu(stats[d], methods),
+                 outDir + "/fig_accuracy_cpu_" + fileSafe(d) + ".png", 900, 500, AxisScale::Log);
+}
+
+/** Fig. 2 of each method on dataset d, from the first input that has its map; unless `sameDir`,
+ * the map copied into outDir/maps. */
+void drawMapFigures(const std::string& d, const std::vector<std::string>& methods,
+                    const std::vector<std::string>& inputDirs, const std::string& outDir,
+                    bool sameDir)
+{
+    namespace fs = std::filesystem;
+    for (const auto& m : methods)
+        for (const auto& dir : inputDirs)
+        {
+            const std::string map = dir + "/maps/" + fileSafe(d) + "__" + fileSafe(m) + ".txt";
+            if (!mrpt::system::fileExists(map)) continue;
+            drawMapFigure(loadMapFigure(map),
+                          outDir + "/fig2_" + fileSafe(d) + "_" + fileSafe(m) + ".png");
+            if (!sameDir)
+            {
+                fs::create_directories(fs::path(outDir) / "maps");
+                fs::copy_file(map, fs::path(outDir) / "maps" / fs::path(map).filename(),
+                              fs::copy_options::overwrite_existing);
+            }
+            break;
+        }
+}
+}  // namespace
+
+std::string renderReport(const std::vector<std::string>& inputDirs, const std::string& outDir,
+                         const std::string& reference)
+{
+    namespace fs = std::filesystem;
+    fs::create_directories(outDir);
+    RunRecords runs = readRuns(inputDirs);
+    // runs.csv of the merged set (sorted), unless writing onto the only input.
+    sortRuns(runs.rows);
+    const bool sameDir = inputDirs.size() == 1 && fs::equivalent(inputDirs[0], outDir);
+    if (!sameDir)
+    {
+        fs::remove(fs::path(outDir) / "runs.csv");
+        appendCsv(outDir + "/runs.csv", kRunColumns, runs.rows);
+        writeFile(outDir + "/reference.txt", reference + "\n");
+    }
+    const std::string loc =
+        writeTables(runs.stats, runs.datasets, runs.methods, runs.notes, reference, outDir);
+    PerSteps per = readSteps(inputDirs, outDir, sameDir);
+    for (const auto& d : runs.datasets)
+    {
+        drawDatasetFigures(d, runs.methods, runs.stats, per, outDir);
+        drawMapFigures(d, runs.methods, inputDirs, outDir, sameDir);
     }
     return loc;
 }
