@@ -233,6 +233,114 @@ std::string summaryLine(const SlamConfig& cfg, const SlamResult& r)
     return buf;
 }
 
+/** The INI of `acslam-cli run`: --ini's file (or, without it, the defaults: as MRPT's apps, the
+ * rawlog brings the sensor and motion models), with the keys the other options override. */
+IniFile runIni(TCLAP::ValueArg<std::string>& ini, TCLAP::ValueArg<std::string>& rawlog,
+               TCLAP::ValueArg<std::string>& gt, TCLAP::ValueArg<std::string>& gtLandmarks,
+               TCLAP::ValueArg<std::string>& algorithm, TCLAP::ValueArg<std::string>& seed,
+               TCLAP::MultiArg<std::string>& set)
+{
+    IniFile f;
+    if (ini.isSet())
+        f = loadIni(ini.getValue());
+    else
+        f.dir = mrpt::system::getcwd();
+    if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
+    if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
+    if (gtLandmarks.isSet())
+        f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
+    if (algorithm.isSet() &&
+        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
+        f.content.write("SLAM_App", "method", algorithm.getValue());
+    else if (algorithm.isSet())
+    {
+        f.content.write("SLAM_App", "method", "FastSLAM");
+        f.content.write("FastSLAM", "algorithm", algorithm.getValue());
+    }
+    if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
+    for (const std::string& item : set.getValue())
+    {
+        std::array<std::string, 3> setting;
+        if (!detail::parseSetting(item, setting))
+            throw std::invalid_argument("--set '" + item +
+                                        "': expected 'Section.key value', e.g. "
+                                        "'FastSLAM.algorithm FastSLAM2'");
+        f.content.write(setting[0], setting[1], setting[2]);
+    }
+    return f;
+}
+
+/** The live view's options from --live, --live-every and --live-pace, or none without --live. */
+std::optional<LiveViewOptions> runLiveOptions(const SlamConfig& cfg, TCLAP::SwitchArg& live,
+                                              TCLAP::ValueArg<std::string>& liveEvery,
+                                              TCLAP::ValueArg<std::string>& livePace)
+{
+    std::optional<LiveViewOptions> liveOptions;
+    if (liveEvery.isSet() && !live.isSet())
+        throw std::invalid_argument("--live-every: needs --live");
+    if (livePace.isSet() && !live.isSet()) throw std::invalid_argument("--live-pace: needs --live");
+    if (live.isSet())
+    {
+        if (cfg.run.method != Method::FastSLAM)
+            throw std::invalid_argument(
+                "--live: draws acslam's filters (FastSLAM1, FastSLAM2, CESLAM, ACSLAM), not " +
+                cfg.methodName() + ", which reports no state while it runs");
+        LiveViewOptions lo;
+        if (liveEvery.isSet()) lo.every = parseCount("--live-every", liveEvery.getValue());
+        if (livePace.isSet()) lo.pace = parseSeconds("--live-pace", livePace.getValue());
+        lo.holdSeconds = liveHoldSeconds();
+        LiveView::requireDisplay();  // before anything runs
+        liveOptions = lo;
+    }
+    return liveOptions;
+}
+
+/** The run itself: replays cfg's rawlog (in a live view with `liveOptions`), writes the outputs
+ * into outDir and prints the summary line. */
+std::function<void(std::ostream&)> runCommand(const SlamConfig& cfg,
+                                              const std::optional<LiveViewOptions>& liveOptions,
+                                              const std::string& outDir)
+{
+    return [cfg, liveOptions, outDir](std::ostream& o)
+    {
+        // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
+        installInterruptHandlers();
+        const RunInputs in = loadRunInputs(cfg);
+        std::unique_ptr<LiveView> view;
+        if (liveOptions) view = std::make_unique<LiveView>(in, mapTitle(cfg, in), *liveOptions);
+        // A progress line on a terminal once the run takes over a second, nothing otherwise.
+        ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
+        const SlamResult r = runSlam(
+            cfg, in,
+            [&](size_t done, size_t total)
+            {
+                progress.update(done, total);
+                return !interruptRequested();
+            },
+            view ? view->viewer() : StepViewer{});
+        progress.finish();
+        writeRunOutputs(r, outDir);
+        writeRunMap(r, in, outDir);
+        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n" << std::flush;
+        const bool closed = view && view->closed();
+        if (view && !closed && !interruptRequested())
+        {
+            if (liveOptions->holdSeconds < 0)
+                std::cerr << "live view: press a key in its window, close it, or Ctrl-C here, to "
+                             "exit\n";
+            view->showResult(r);
+        }
+        view.reset();
+        if (!r.complete)
+            throw Interrupted(
+                (closed ? std::string("live view window closed") : signalName(interruptSignal())) +
+                    " after step " + std::to_string(r.steps.size()) + " of " +
+                    std::to_string(in.rawlog.steps.size()) + ": the outputs so far are in " +
+                    outDir + " (metrics.json: \"complete\": false)",
+                closed ? SIGINT : interruptSignal());
+    };
+}
+
 std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
 {
     TCLAP::CmdLine cmd("acslam-cli run: replay a rawlog with one SLAM algorithm", ' ', "0.1.0");
@@ -289,91 +397,9 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     if (!ini.isSet() && !rawlog.isSet())
         throw std::invalid_argument("run: give --rawlog FILE, --ini FILE or both (try --help)");
     if (!out.isSet()) throw std::invalid_argument("run: --out DIR is required");
-    // Without an INI, the defaults: as MRPT's apps, the rawlog brings the sensor and motion
-    // models.
-    IniFile f;
-    if (ini.isSet())
-        f = loadIni(ini.getValue());
-    else
-        f.dir = mrpt::system::getcwd();
-    if (rawlog.isSet()) f.content.write("SLAM_App", "rawlog", absolute(rawlog.getValue()));
-    if (gt.isSet()) f.content.write("SLAM_App", "ground_truth", absolute(gt.getValue()));
-    if (gtLandmarks.isSet())
-        f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
-    if (algorithm.isSet() &&
-        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
-        f.content.write("SLAM_App", "method", algorithm.getValue());
-    else if (algorithm.isSet())
-    {
-        f.content.write("SLAM_App", "method", "FastSLAM");
-        f.content.write("FastSLAM", "algorithm", algorithm.getValue());
-    }
-    if (const auto s = parseSeed(seed)) f.content.write("SLAM_App", "random_seed", *s);
-    for (const std::string& item : set.getValue())
-    {
-        std::array<std::string, 3> setting;
-        if (!detail::parseSetting(item, setting))
-            throw std::invalid_argument("--set '" + item +
-                                        "': expected 'Section.key value', e.g. "
-                                        "'FastSLAM.algorithm FastSLAM2'");
-        f.content.write(setting[0], setting[1], setting[2]);
-    }
+    const IniFile f = runIni(ini, rawlog, gt, gtLandmarks, algorithm, seed, set);
     const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
-    std::optional<LiveViewOptions> liveOptions;
-    if (liveEvery.isSet() && !live.isSet())
-        throw std::invalid_argument("--live-every: needs --live");
-    if (livePace.isSet() && !live.isSet()) throw std::invalid_argument("--live-pace: needs --live");
-    if (live.isSet())
-    {
-        if (cfg.run.method != Method::FastSLAM)
-            throw std::invalid_argument(
-                "--live: draws acslam's filters (FastSLAM1, FastSLAM2, CESLAM, ACSLAM), not " +
-                cfg.methodName() + ", which reports no state while it runs");
-        LiveViewOptions lo;
-        if (liveEvery.isSet()) lo.every = parseCount("--live-every", liveEvery.getValue());
-        if (livePace.isSet()) lo.pace = parseSeconds("--live-pace", livePace.getValue());
-        lo.holdSeconds = liveHoldSeconds();
-        LiveView::requireDisplay();  // before anything runs
-        liveOptions = lo;
-    }
-    return [cfg, liveOptions, outDir = out.getValue()](std::ostream& o)
-    {
-        // SIGINT / SIGTERM: the step under way ends the run, whose outputs are written.
-        installInterruptHandlers();
-        const RunInputs in = loadRunInputs(cfg);
-        std::unique_ptr<LiveView> view;
-        if (liveOptions) view = std::make_unique<LiveView>(in, mapTitle(cfg, in), *liveOptions);
-        // A progress line on a terminal once the run takes over a second, nothing otherwise.
-        ProgressLine progress(std::cerr, isatty(fileno(stderr)) != 0);
-        const SlamResult r = runSlam(
-            cfg, in,
-            [&](size_t done, size_t total)
-            {
-                progress.update(done, total);
-                return !interruptRequested();
-            },
-            view ? view->viewer() : StepViewer{});
-        progress.finish();
-        writeRunOutputs(r, outDir);
-        writeRunMap(r, in, outDir);
-        o << summaryLine(cfg, r) << "outputs in " << outDir << "\n" << std::flush;
-        const bool closed = view && view->closed();
-        if (view && !closed && !interruptRequested())
-        {
-            if (liveOptions->holdSeconds < 0)
-                std::cerr << "live view: press a key in its window, close it, or Ctrl-C here, to "
-                             "exit\n";
-            view->showResult(r);
-        }
-        view.reset();
-        if (!r.complete)
-            throw Interrupted(
-                (closed ? std::string("live view window closed") : signalName(interruptSignal())) +
-                    " after step " + std::to_string(r.steps.size()) + " of " +
-                    std::to_string(in.rawlog.steps.size()) + ": the outputs so far are in " +
-                    outDir + " (metrics.json: \"complete\": false)",
-                closed ? SIGINT : interruptSignal());
-    };
+    return runCommand(cfg, runLiveOptions(cfg, live, liveEvery, livePace), out.getValue());
 }
 
 /** Count of the bearing-range measurements in a dataset. */

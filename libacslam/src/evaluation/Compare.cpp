@@ -393,6 +393,101 @@ Shard Shard::parse(const std::string& text)
 // ---------------------------------------------------------------------------------------------
 // Running
 // ---------------------------------------------------------------------------------------------
+namespace
+{
+/** One (dataset, seed) of a comparison: every method on that dataset with that seed. */
+struct Job
+{
+    size_t dataset;
+    uint32_t seed;
+};
+
+/** The jobs of `shard`: every shard.count-th (dataset, seed), datasets outermost. */
+std::vector<Job> shardJobs(const CompareOptions& o, const Shard& shard)
+{
+    std::vector<Job> jobs;
+    size_t index = 0;
+    for (size_t d = 0; d < o.datasets.size(); d++)
+        for (uint32_t s = o.first_seed; s <= o.last_seed; s++, index++)
+            if (index % shard.count == shard.index - 1) jobs.push_back({d, s});
+    return jobs;
+}
+
+/** The progress bar of a comparison: runs done of all, elapsed time and ETA. */
+struct CompareProgress
+{
+    std::ostream& progress;
+    bool progressBar;
+    size_t total, done;
+    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+
+    /** Redraws the bar, `what` the run under way; nothing without a bar. */
+    void report(const std::string& what) const
+    {
+        if (!progressBar) return;
+        const double el =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double eta = done > 0 ? el * (total - done) / done : 0;
+        const int width = 30, filled = total ? static_cast<int>(width * done / total) : width;
+        progress << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+                 << done << "/" << total << " runs, " << duration(el) << " elapsed, ETA "
+                 << (done ? duration(eta) : std::string("?")) << "  " << what << "        "
+                 << std::flush;
+    }
+};
+
+/** The configuration of method m on a dataset (`base`) with `seed`; `meanParticles` the mean
+ * particle counts of the job's runs so far, by method label (for particlesFrom). */
+SlamConfig methodConfig(const SlamConfig& base, const MethodSpec& m, uint32_t seed,
+                        std::map<std::string, double>& meanParticles)
+{
+    SlamConfig c = base;
+    c.run.random_seed = seed;
+    if (isAlgorithm(m.name))
+    {
+        c.run.method = Method::FastSLAM;
+        mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(m.name, c.slam.algorithm);
+        if (m.preset) c.slam.applyPreset(*m.preset);
+        if (m.particles) c.pf.sampleSize = m.particles;
+        if (!m.particlesFrom.empty())
+            c.pf.sampleSize =
+                static_cast<unsigned>(std::max(1.0, std::round(meanParticles[m.particlesFrom])));
+        if (m.name == "ACSLAM")
+            c.pf.sampleSize =
+                std::clamp<unsigned>(c.pf.sampleSize, c.slam.min_particles, c.slam.max_particles);
+    }
+    else if (m.name == "MRPT_EKF")
+        c.run.method = Method::MRPT_EKF;
+    else
+    {
+        c.run.method = Method::MRPT_RBPF;
+        if (m.particles) c.rbpf.particles = m.particles;
+        if (!m.particlesFrom.empty())
+            c.rbpf.particles =
+                static_cast<unsigned>(std::max(1.0, std::round(meanParticles[m.particlesFrom])));
+    }
+    return c;
+}
+
+/** The rows of steps.csv of run r (method `label` on `dataset` with `seed`). */
+std::vector<std::vector<std::string>> stepRows(const std::string& dataset, const std::string& label,
+                                               uint32_t seed, const SlamResult& r)
+{
+    std::vector<std::vector<std::string>> steps;
+    for (size_t k = 0; k < r.steps.size(); k++)
+    {
+        const auto& s = r.steps[k];
+        // The filter's own 2 sigma of its position: 2 sqrt(trace of the xy covariance).
+        const double twoSigma =
+            s.pose_cov ? 2 * std::sqrt((*s.pose_cov)(0, 0) + (*s.pose_cov)(1, 1)) : kNaN;
+        steps.push_back({dataset, label, std::to_string(seed), std::to_string(k),
+                         s.position_error_m ? num(*s.position_error_m) : "nan",
+                         std::to_string(s.particles), num(s.ess), num(s.cpu_s), num(twoSigma)});
+    }
+    return steps;
+}
+}  // namespace
+
 std::string runComparison(const CompareOptions& o, const Shard& shard, const std::string& outDir,
                           std::ostream& progress, bool progressBar, bool resume)
 {
@@ -402,16 +497,7 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
         std::ofstream f(outDir + "/reference.txt");
         f << o.reference << "\n";
     }
-    struct Job
-    {
-        size_t dataset;
-        uint32_t seed;
-    };
-    std::vector<Job> jobs;
-    size_t index = 0;
-    for (size_t d = 0; d < o.datasets.size(); d++)
-        for (uint32_t s = o.first_seed; s <= o.last_seed; s++, index++)
-            if (index % shard.count == shard.index - 1) jobs.push_back({d, s});
+    const std::vector<Job> jobs = shardJobs(o, shard);
     // Fig. 2's seed, within the seeds run (--seeds may have moved them).
     const uint32_t figureSeed = o.figure_seed >= o.first_seed && o.figure_seed <= o.last_seed
                                     ? o.figure_seed
@@ -431,22 +517,8 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
         progress << "compare: resuming in " << outDir << ": " << complete.size() << " of "
                  << jobs.size() << " (dataset, seed) jobs already complete\n";
 
-    const size_t total = jobs.size() * o.methods.size();
-    size_t done = complete.size() * o.methods.size();
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto report = [&](const std::string& what)
-    {
-        if (!progressBar) return;
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double eta = done > 0 ? el * (total - done) / done : 0;
-        const int width = 30, filled = total ? static_cast<int>(width * done / total) : width;
-        progress << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-                 << done << "/" << total << " runs, " << duration(el) << " elapsed, ETA "
-                 << (done ? duration(eta) : std::string("?")) << "  " << what << "        "
-                 << std::flush;
-    };
-
+    CompareProgress bar{progress, progressBar, jobs.size() * o.methods.size(),
+                        complete.size() * o.methods.size()};
     std::vector<SlamConfig> base(o.datasets.size());
     std::vector<std::optional<RunInputs>> replay(o.datasets.size());
     for (size_t d = 0; d < o.datasets.size(); d++)
@@ -491,60 +563,27 @@ std::string runComparison(const CompareOptions& o, const Shard& shard, const std
         std::vector<std::vector<std::string>> runs, steps;
         for (const MethodSpec& m : o.methods)
         {
-            report(ds.name + " seed " + std::to_string(job.seed) + " " + m.label);
-            SlamConfig c = base[job.dataset];
-            c.run.random_seed = job.seed;
-            if (isAlgorithm(m.name))
-            {
-                c.run.method = Method::FastSLAM;
-                mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(m.name, c.slam.algorithm);
-                if (m.preset) c.slam.applyPreset(*m.preset);
-                if (m.particles) c.pf.sampleSize = m.particles;
-                if (!m.particlesFrom.empty())
-                    c.pf.sampleSize = static_cast<unsigned>(
-                        std::max(1.0, std::round(meanParticles[m.particlesFrom])));
-                if (m.name == "ACSLAM")
-                    c.pf.sampleSize = std::clamp<unsigned>(c.pf.sampleSize, c.slam.min_particles,
-                                                           c.slam.max_particles);
-            }
-            else if (m.name == "MRPT_EKF")
-                c.run.method = Method::MRPT_EKF;
-            else
-            {
-                c.run.method = Method::MRPT_RBPF;
-                if (m.particles) c.rbpf.particles = m.particles;
-                if (!m.particlesFrom.empty())
-                    c.rbpf.particles = static_cast<unsigned>(
-                        std::max(1.0, std::round(meanParticles[m.particlesFrom])));
-            }
+            bar.report(ds.name + " seed " + std::to_string(job.seed) + " " + m.label);
+            const SlamConfig c = methodConfig(base[job.dataset], m, job.seed, meanParticles);
             const SlamResult r = runSlam(c, *in, keepGoing);
             if (!r.complete) stop();  // the job's records so far are dropped
             meanParticles[m.label] = r.mean_particles;
             runs.push_back(runRow(ds.name, m.label, job.seed, r));
-            for (size_t k = 0; k < r.steps.size(); k++)
-            {
-                const auto& s = r.steps[k];
-                // The filter's own 2 sigma of its position: 2 sqrt(trace of the xy covariance).
-                const double twoSigma =
-                    s.pose_cov ? 2 * std::sqrt((*s.pose_cov)(0, 0) + (*s.pose_cov)(1, 1)) : kNaN;
-                steps.push_back({ds.name, m.label, std::to_string(job.seed), std::to_string(k),
-                                 s.position_error_m ? num(*s.position_error_m) : "nan",
-                                 std::to_string(s.particles), num(s.ess), num(s.cpu_s),
-                                 num(twoSigma)});
-            }
+            const auto rows = stepRows(ds.name, m.label, job.seed, r);
+            steps.insert(steps.end(), rows.begin(), rows.end());
             if (job.seed == figureSeed)
                 saveMapFigure(
                     mapFigureOf(r, *in,
                                 m.label + ", " + ds.name + ", seed " + std::to_string(job.seed)),
                     outDir + "/maps/" + fileSafe(ds.name) + "__" + fileSafe(m.label) + ".txt");
-            done++;
+            bar.done++;
         }
         // steps.csv first: a job is complete once its rows are in runs.csv.
         appendCsv(outDir + "/steps.csv", kStepColumns, steps);
         appendCsv(outDir + "/runs.csv", kRunColumns, runs);
         complete.insert({ds.name, job.seed});
     }
-    report("done");
+    bar.report("done");
     if (progressBar) progress << "\n";
     return renderReport({outDir}, outDir, o.reference);
 }
