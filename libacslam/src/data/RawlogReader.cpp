@@ -232,6 +232,135 @@ size_t removeInvalidMeasurements(CObservationBearingRange& obs)
     return before - data.size();
 }
 
+namespace
+{
+/** The steps of a rawlog as its entries are read: readRawlog hands each entry to the method of
+ * its kind, which checks it and its place in the layout, then finish() checks the whole. */
+class RawlogBuilder
+{
+public:
+    explicit RawlogBuilder(const std::string& path) { log_.path = path; }
+
+    /** Counts one entry read. */
+    void countEntry() { log_.entries++; }
+
+    /** A sensory frame: a step, with the action before it (frame layouts). */
+    void addSensoryFrame(const CSensoryFrame::Ptr& sf, size_t entry, const EntryError& fail)
+    {
+        for (const auto& o : *sf)
+            if (!o) fail("sensory frame with an empty (null) observation");
+        setLayout(pendingAction_ || sawOdometry_ ? RawlogLayout::ActionFirst
+                                                 : RawlogLayout::SensoryFrameFirst,
+                  fail);
+        size_t n = 0;
+        for (const auto& o : *sf)
+            if (auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o))
+            {
+                log_.invalid_measurements += strip(*br, fail);
+                n += br->sensedData.size();
+            }
+        Step step;
+        step.action = std::move(pendingAction_);
+        step.frame = sf;
+        const auto br = bearingRangeOf(*sf);
+        step.timestamp = br ? br->timestamp
+                            : (sf->size() ? (*sf->begin())->timestamp : mrpt::Clock::time_point{});
+        step.entry = entry;
+        log_.measurements += n;
+        log_.steps.push_back(std::move(step));
+        pendingAction_.reset();
+    }
+
+    /** An action collection: the odometry of the next sensory frame's step. */
+    void addActions(const CActionCollection::Ptr& acts, const EntryError& fail)
+    {
+        setLayout(layout_.value_or(RawlogLayout::ActionFirst), fail);
+        if (pendingAction_) fail("two actions without a sensory frame between them");
+        if (checkAction(*acts, fail)) sawOdometry_ = true;
+        pendingAction_ = acts;
+    }
+
+    /** A top-level observation (observation-only layout): odometry is remembered, others
+     * gathered into a frame that each bearing-range observation ends as a step, with the
+     * odometry since the step before as its action. */
+    void addObservation(const CObservation::Ptr& o, size_t entry, const EntryError& fail)
+    {
+        setLayout(RawlogLayout::ObservationOnly, fail);
+        if (auto odo = std::dynamic_pointer_cast<CObservationOdometry>(o))
+        {
+            const auto& p = odo->odometry;
+            if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.phi()))
+                fail("odometry reading is not finite");
+            lastOdometry_ = p;
+            sawOdometry_ = true;
+            return;
+        }
+        pendingFrame_->insert(o);
+        auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o);
+        if (!br) return;
+        Step step;
+        if (lastOdometry_ && odometryAtLastStep_)
+        {
+            auto move = CActionRobotMovement2D::Create();
+            move->timestamp = br->timestamp;
+            move->computeFromOdometry(*lastOdometry_ - *odometryAtLastStep_,
+                                      CActionRobotMovement2D::TMotionModelOptions());
+            step.action = CActionCollection::Create();
+            step.action->insert(*move);
+        }
+        if (lastOdometry_) odometryAtLastStep_ = lastOdometry_;
+        log_.invalid_measurements += strip(*br, fail);
+        log_.measurements += br->sensedData.size();
+        step.frame = pendingFrame_;
+        step.timestamp = br->timestamp;
+        step.entry = entry;
+        log_.steps.push_back(std::move(step));
+        pendingFrame_ = CSensoryFrame::Create();
+    }
+
+    /** The rawlog read; throws when it has no steps, no odometry or no valid measurement. */
+    Rawlog finish()
+    {
+        const std::string& path = log_.path;
+        log_.layout = layout_.value_or(RawlogLayout::SensoryFrameFirst);
+        if (log_.steps.empty())
+            throw std::runtime_error(path + ": no sensory frames or observations (" +
+                                     std::to_string(log_.entries) + " entries)");
+        if (!sawOdometry_)
+            throw std::runtime_error(
+                path + ": no odometry (CActionRobotMovement2D or CObservationOdometry)");
+        if (log_.measurements == 0)
+            throw std::runtime_error(
+                path +
+                (log_.invalid_measurements
+                     ? ": every bearing-range measurement is invalid (" +
+                           std::to_string(log_.invalid_measurements) +
+                           " NaN, infinite, <= 0 or outside the sensor's range or field of view)"
+                     : std::string(": no CObservationBearingRange measurements: acslam needs "
+                                   "range-bearing landmark observations")));
+        return std::move(log_);
+    }
+
+private:
+    /** The layout is the first entry's; an entry of another layout is an error. */
+    void setLayout(RawlogLayout l, const EntryError& fail)
+    {
+        if (!layout_) layout_ = l;
+        const bool obsOnly = *layout_ == RawlogLayout::ObservationOnly;
+        if (obsOnly != (l == RawlogLayout::ObservationOnly))
+            fail("mixes top-level observations with sensory frames and actions");
+    }
+
+    Rawlog log_;
+    std::optional<RawlogLayout> layout_;
+    CActionCollection::Ptr pendingAction_;  //!< frame layouts: odometry since the last step
+    bool sawOdometry_ = false;
+    // Observation-only layout: latest odometry, odometry at the last step, frame being built.
+    std::optional<mrpt::poses::CPose2D> lastOdometry_, odometryAtLastStep_;
+    CSensoryFrame::Ptr pendingFrame_ = CSensoryFrame::Create();
+};
+}  // namespace
+
 Rawlog readRawlog(const std::string& path)
 {
     if (!mrpt::system::fileExists(path)) throw std::runtime_error(path + ": no such file");
@@ -240,23 +369,7 @@ Rawlog readRawlog(const std::string& path)
     probeInChild(path);
     auto in = mrpt::serialization::archiveFrom(file);
 
-    Rawlog log;
-    log.path = path;
-    std::optional<RawlogLayout> layout;
-    const auto setLayout = [&](RawlogLayout l, const EntryError& fail)
-    {
-        if (!layout) layout = l;
-        const bool obsOnly = *layout == RawlogLayout::ObservationOnly;
-        if (obsOnly != (l == RawlogLayout::ObservationOnly))
-            fail("mixes top-level observations with sensory frames and actions");
-    };
-
-    CActionCollection::Ptr pendingAction;  // frame layouts: odometry since the last step
-    bool sawOdometry = false;
-    // Observation-only layout: latest odometry, odometry at the last step, frame being built.
-    std::optional<mrpt::poses::CPose2D> lastOdometry, odometryAtLastStep;
-    auto pendingFrame = CSensoryFrame::Create();
-
+    RawlogBuilder log(path);
     for (size_t entry = 0;; entry++)
     {
         const EntryError fail{path, entry};
@@ -276,97 +389,19 @@ Rawlog readRawlog(const std::string& path)
             fail(entry == 0 ? "not an MRPT rawlog (cannot deserialize its first object)"
                             : "corrupt or truncated entry");
         }
-        log.entries++;
+        log.countEntry();
         if (!obj) fail("empty entry (a null or abstract object)");
         if (auto sf = std::dynamic_pointer_cast<CSensoryFrame>(obj))
-        {
-            for (const auto& o : *sf)
-                if (!o) fail("sensory frame with an empty (null) observation");
-            setLayout(pendingAction || sawOdometry ? RawlogLayout::ActionFirst
-                                                   : RawlogLayout::SensoryFrameFirst,
-                      fail);
-            size_t n = 0;
-            for (const auto& o : *sf)
-                if (auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o))
-                {
-                    log.invalid_measurements += strip(*br, fail);
-                    n += br->sensedData.size();
-                }
-            Step step;
-            step.action = std::move(pendingAction);
-            step.frame = sf;
-            const auto br = bearingRangeOf(*sf);
-            step.timestamp =
-                br ? br->timestamp
-                   : (sf->size() ? (*sf->begin())->timestamp : mrpt::Clock::time_point{});
-            step.entry = entry;
-            log.measurements += n;
-            log.steps.push_back(std::move(step));
-            pendingAction.reset();
-        }
+            log.addSensoryFrame(sf, entry, fail);
         else if (auto acts = std::dynamic_pointer_cast<CActionCollection>(obj))
-        {
-            setLayout(layout.value_or(RawlogLayout::ActionFirst), fail);
-            if (pendingAction) fail("two actions without a sensory frame between them");
-            if (checkAction(*acts, fail)) sawOdometry = true;
-            pendingAction = acts;
-        }
+            log.addActions(acts, fail);
         else if (auto o = std::dynamic_pointer_cast<CObservation>(obj))
-        {
-            setLayout(RawlogLayout::ObservationOnly, fail);
-            if (auto odo = std::dynamic_pointer_cast<CObservationOdometry>(o))
-            {
-                const auto& p = odo->odometry;
-                if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.phi()))
-                    fail("odometry reading is not finite");
-                lastOdometry = p;
-                sawOdometry = true;
-                continue;
-            }
-            pendingFrame->insert(o);
-            auto br = std::dynamic_pointer_cast<CObservationBearingRange>(o);
-            if (!br) continue;
-            Step step;
-            if (lastOdometry && odometryAtLastStep)
-            {
-                auto move = CActionRobotMovement2D::Create();
-                move->timestamp = br->timestamp;
-                move->computeFromOdometry(*lastOdometry - *odometryAtLastStep,
-                                          CActionRobotMovement2D::TMotionModelOptions());
-                step.action = CActionCollection::Create();
-                step.action->insert(*move);
-            }
-            if (lastOdometry) odometryAtLastStep = lastOdometry;
-            log.invalid_measurements += strip(*br, fail);
-            log.measurements += br->sensedData.size();
-            step.frame = pendingFrame;
-            step.timestamp = br->timestamp;
-            step.entry = entry;
-            log.steps.push_back(std::move(step));
-            pendingFrame = CSensoryFrame::Create();
-        }
+            log.addObservation(o, entry, fail);
         else
-        {
             fail(std::string("unexpected class ") + obj->GetRuntimeClass()->className +
                  " (expected CSensoryFrame, CActionCollection or CObservation)");
-        }
     }
-    log.layout = layout.value_or(RawlogLayout::SensoryFrameFirst);
-    if (log.steps.empty())
-        throw std::runtime_error(path + ": no sensory frames or observations (" +
-                                 std::to_string(log.entries) + " entries)");
-    if (!sawOdometry)
-        throw std::runtime_error(path +
-                                 ": no odometry (CActionRobotMovement2D or CObservationOdometry)");
-    if (log.measurements == 0)
-        throw std::runtime_error(
-            path + (log.invalid_measurements
-                        ? ": every bearing-range measurement is invalid (" +
-                              std::to_string(log.invalid_measurements) +
-                              " NaN, infinite, <= 0 or outside the sensor's range or field of view)"
-                        : std::string(": no CObservationBearingRange measurements: acslam needs "
-                                      "range-bearing landmark observations")));
-    return log;
+    return log.finish();
 }
 
 }  // namespace acslam

@@ -295,12 +295,12 @@ MapView mapView(const MapFigure& f, int widthPx)
     return v;
 }
 
-void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
+namespace
 {
-    const MapView v = mapView(f, widthPx);
-    const MapStyle st(widthPx);
-    // An estimated path whose dots would overlap (on average closer than 2.5 dot radii, e.g.
-    // thousands of steps) is a thin line: dots would pave over the true path.
+/** Whether the estimated path is drawn as a thin line: when its dots would overlap (on average
+ * closer than 2.5 dot radii, e.g. thousands of steps) and pave over the true path. */
+bool estimatedPathAsLine(const MapFigure& f, const MapView& v, const MapStyle& st)
+{
     double pathPx = 0;
     size_t segments = 0;
     for (size_t i = 1; i < f.estimatedPath.size(); i++)
@@ -310,65 +310,121 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
         pathPx += std::hypot(b.x - a.x, b.y - a.y) * v.pxPerMetre;
         segments++;
     }
-    const bool pathAsLine = segments > 0 && pathPx / double(segments) < 2.5 * st.px(2.2);
+    return segments > 0 && pathPx / double(segments) < 2.5 * st.px(2.2);
+}
+
+/** The map itself into `map` (the map area: draws clip to it): sensor rays, true landmarks,
+ * paths, estimated landmarks with their ellipses, loop closures, the robot and particles. */
+void drawMapContents(cv::Mat& map, const MapFigure& f, const MapView& v, const MapStyle& st,
+                     bool pathAsLine)
+{
+    const auto px = [&](double x, double y) -> Vector2
+    { return v.toPixel(x, y) - Vector2(v.left, v.top); };
+    const int thick = std::max(1, int(std::lround(2 * st.s)));
+    const int thin = std::max(1, int(std::lround(st.s)));
+
+    const Vector2 robot = px(f.robot.x, f.robot.y);
+    const bool robotOk = finite(f.robot.x, f.robot.y);
+    for (const auto& p : f.sensorRays)
+    {
+        if (!robotOk || !finite(p.x(), p.y())) continue;
+        const Vector2 q = px(p.x(), p.y());
+        cv::line(map, fixedPoint(robot), fixedPoint(q), bgr(colours::kSensorRay), 1, cv::LINE_AA,
+                 kShift);
+        cv::circle(map, fixedPoint(q), fixedLength(st.px(1.8)), bgr(colours::kSensorRay),
+                   cv::FILLED, cv::LINE_AA, kShift);
+    }
+    for (const auto& p : f.trueLandmarks)
+        if (finite(p.x(), p.y())) drawSymbol(map, Symbol::TrueLandmark, px(p.x(), p.y()), st);
+
+    const auto& tp = f.truePath;
+    for (const auto& [b, e] : runs(tp.size(), [&](size_t i) { return finite(tp[i].x, tp[i].y); }))
+    {
+        std::vector<cv::Point> pts;
+        for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(tp[i].x, tp[i].y)));
+        drawPolyline(map, pts, bgr(colours::kTruePath), thick);
+    }
+    if (pathAsLine)
+    {
+        const auto& ep = f.estimatedPath;
+        for (const auto& [b, e] :
+             runs(ep.size(), [&](size_t i) { return finite(ep[i].x, ep[i].y); }))
+        {
+            std::vector<cv::Point> pts;
+            for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(ep[i].x, ep[i].y)));
+            drawPolyline(map, pts, bgr(colours::kEstimatedPath), thin);
+        }
+    }
+    else
+        for (const auto& p : f.estimatedPath)
+            if (finite(p.x, p.y)) drawSymbol(map, Symbol::EstimatedPath, px(p.x, p.y), st);
+    for (const auto& lm : f.estimatedLandmarks)
+    {
+        if (!finite(lm.mean.x(), lm.mean.y())) continue;
+        const EllipseAxes e = ellipse95(lm.cov);
+        if (!std::isfinite(e.major) || !std::isfinite(e.minor)) continue;
+        drawSymbol(map, Symbol::EstimatedLandmark, px(lm.mean.x(), lm.mean.y()), st, 0,
+                   e.major * v.pxPerMetre, e.minor * v.pxPerMetre, -e.angle * 180 / M_PI);
+    }
+    for (const auto& p : f.loopClosures)
+        if (finite(p.x(), p.y())) drawSymbol(map, Symbol::LoopClosure, px(p.x(), p.y()), st);
+    if (robotOk) drawSymbol(map, Symbol::Robot, robot, st, f.robot.phi);
+    for (const auto& p : f.particles)
+        if (finite(p.x, p.y)) drawSymbol(map, Symbol::Particle, px(p.x, p.y), st);
+}
+
+/** The legend box at (panelX, top) of the side panel. */
+void drawMapLegend(cv::Mat& img, const SidePanel& panel, const MapStyle& st, int panelX, int top,
+                   bool pathAsLine)
+{
+    const cv::Rect box(panelX, top, panel.width, panel.legendHeight);
+    cv::rectangle(img, box, kFrame, 1);
+    for (size_t i = 0; i < panel.rows.size(); i++)
+    {
+        const int yMid = box.y + st.margin / 2 + int(i) * st.rowHeight + st.rowHeight / 2;
+        if (panel.rows[i].symbol == Symbol::EstimatedPath && pathAsLine)
+            drawPolyline(img,
+                         {fixedPoint(box.x + st.margin, yMid),
+                          fixedPoint(box.x + st.margin + st.swatch, yMid)},
+                         bgr(colours::kEstimatedPath), std::max(1, int(std::lround(st.s))));
+        else
+            drawLegendSwatch(img, panel.rows[i].symbol, box.x + st.margin, yMid, st);
+        st.text.put(img, panel.rows[i].text, box.x + 2 * st.margin + st.swatch,
+                    yMid + st.text.size("A").height / 2);
+    }
+}
+
+/** The scale bar of the side panel: a nice length of at most a quarter of the map's width. */
+void drawScaleBar(cv::Mat& img, const SidePanel& panel, const MapStyle& st, const MapView& v,
+                  const cv::Rect& area, int panelX)
+{
+    const int room = std::min(int(0.25 * area.width), panel.width - 2 * st.margin);
+    const double metres = niceFloor(room / v.pxPerMetre);
+    const int len = int(std::lround(metres * v.pxPerMetre));
+    char label[32];
+    std::snprintf(label, sizeof(label), "%g m", metres);
+    const cv::Size ts = st.text.size(label);
+    const int x0 = panelX + st.margin;
+    const int y0 = area.y + panel.scaleTop + panel.scaleHeight - st.margin / 2;
+    const int tick = int(std::lround(st.px(5)));
+    const int t = std::max(1, int(std::lround(2 * st.s)));
+    cv::line(img, {x0, y0}, {x0 + len, y0}, kText, t);
+    cv::line(img, {x0, y0 - tick}, {x0, y0}, kText, t);
+    cv::line(img, {x0 + len, y0 - tick}, {x0 + len, y0}, kText, t);
+    st.text.put(img, label, x0 + std::max(0, (len - ts.width) / 2), y0 - tick - st.margin / 2);
+}
+}  // namespace
+
+void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
+{
+    const MapView v = mapView(f, widthPx);
+    const MapStyle st(widthPx);
+    const bool pathAsLine = estimatedPathAsLine(f, v, st);
     cv::Mat img(v.heightPx, v.widthPx, CV_8UC3, kWhite);
     const cv::Rect area(v.left, v.top, v.mapWidthPx, v.mapHeightPx);
     {
         cv::Mat map = img(area);  // draws clip to the map area
-        const auto px = [&](double x, double y) -> Vector2
-        { return v.toPixel(x, y) - Vector2(v.left, v.top); };
-        const int thick = std::max(1, int(std::lround(2 * st.s)));
-        const int thin = std::max(1, int(std::lround(st.s)));
-
-        const Vector2 robot = px(f.robot.x, f.robot.y);
-        const bool robotOk = finite(f.robot.x, f.robot.y);
-        for (const auto& p : f.sensorRays)
-        {
-            if (!robotOk || !finite(p.x(), p.y())) continue;
-            const Vector2 q = px(p.x(), p.y());
-            cv::line(map, fixedPoint(robot), fixedPoint(q), bgr(colours::kSensorRay), 1,
-                     cv::LINE_AA, kShift);
-            cv::circle(map, fixedPoint(q), fixedLength(st.px(1.8)), bgr(colours::kSensorRay),
-                       cv::FILLED, cv::LINE_AA, kShift);
-        }
-        for (const auto& p : f.trueLandmarks)
-            if (finite(p.x(), p.y())) drawSymbol(map, Symbol::TrueLandmark, px(p.x(), p.y()), st);
-
-        const auto& tp = f.truePath;
-        for (const auto& [b, e] :
-             runs(tp.size(), [&](size_t i) { return finite(tp[i].x, tp[i].y); }))
-        {
-            std::vector<cv::Point> pts;
-            for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(tp[i].x, tp[i].y)));
-            drawPolyline(map, pts, bgr(colours::kTruePath), thick);
-        }
-        if (pathAsLine)
-        {
-            const auto& ep = f.estimatedPath;
-            for (const auto& [b, e] :
-                 runs(ep.size(), [&](size_t i) { return finite(ep[i].x, ep[i].y); }))
-            {
-                std::vector<cv::Point> pts;
-                for (size_t i = b; i < e; i++) pts.push_back(fixedPoint(px(ep[i].x, ep[i].y)));
-                drawPolyline(map, pts, bgr(colours::kEstimatedPath), thin);
-            }
-        }
-        else
-            for (const auto& p : f.estimatedPath)
-                if (finite(p.x, p.y)) drawSymbol(map, Symbol::EstimatedPath, px(p.x, p.y), st);
-        for (const auto& lm : f.estimatedLandmarks)
-        {
-            if (!finite(lm.mean.x(), lm.mean.y())) continue;
-            const EllipseAxes e = ellipse95(lm.cov);
-            if (!std::isfinite(e.major) || !std::isfinite(e.minor)) continue;
-            drawSymbol(map, Symbol::EstimatedLandmark, px(lm.mean.x(), lm.mean.y()), st, 0,
-                       e.major * v.pxPerMetre, e.minor * v.pxPerMetre, -e.angle * 180 / M_PI);
-        }
-        for (const auto& p : f.loopClosures)
-            if (finite(p.x(), p.y())) drawSymbol(map, Symbol::LoopClosure, px(p.x(), p.y()), st);
-        if (robotOk) drawSymbol(map, Symbol::Robot, robot, st, f.robot.phi);
-        for (const auto& p : f.particles)
-            if (finite(p.x, p.y)) drawSymbol(map, Symbol::Particle, px(p.x, p.y), st);
+        drawMapContents(map, f, v, st, pathAsLine);
     }
     if (v.trueLandmarksOutside > 0)  // a note under the map's lower left corner
     {
@@ -384,39 +440,8 @@ void drawMapFigure(const MapFigure& f, const std::string& pngPath, int widthPx)
     // Right of the map: legend, scale bar, note.
     const SidePanel panel(f, st, widthPx);
     const int panelX = area.x + area.width + st.margin;
-    {
-        const cv::Rect box(panelX, area.y, panel.width, panel.legendHeight);
-        cv::rectangle(img, box, kFrame, 1);
-        for (size_t i = 0; i < panel.rows.size(); i++)
-        {
-            const int yMid = box.y + st.margin / 2 + int(i) * st.rowHeight + st.rowHeight / 2;
-            if (panel.rows[i].symbol == Symbol::EstimatedPath && pathAsLine)
-                drawPolyline(img,
-                             {fixedPoint(box.x + st.margin, yMid),
-                              fixedPoint(box.x + st.margin + st.swatch, yMid)},
-                             bgr(colours::kEstimatedPath), std::max(1, int(std::lround(st.s))));
-            else
-                drawLegendSwatch(img, panel.rows[i].symbol, box.x + st.margin, yMid, st);
-            st.text.put(img, panel.rows[i].text, box.x + 2 * st.margin + st.swatch,
-                        yMid + st.text.size("A").height / 2);
-        }
-    }
-    {
-        const int room = std::min(int(0.25 * area.width), panel.width - 2 * st.margin);
-        const double metres = niceFloor(room / v.pxPerMetre);
-        const int len = int(std::lround(metres * v.pxPerMetre));
-        char label[32];
-        std::snprintf(label, sizeof(label), "%g m", metres);
-        const cv::Size ts = st.text.size(label);
-        const int x0 = panelX + st.margin;
-        const int y0 = area.y + panel.scaleTop + panel.scaleHeight - st.margin / 2;
-        const int tick = int(std::lround(st.px(5)));
-        const int t = std::max(1, int(std::lround(2 * st.s)));
-        cv::line(img, {x0, y0}, {x0 + len, y0}, kText, t);
-        cv::line(img, {x0, y0 - tick}, {x0, y0}, kText, t);
-        cv::line(img, {x0 + len, y0 - tick}, {x0 + len, y0}, kText, t);
-        st.text.put(img, label, x0 + std::max(0, (len - ts.width) / 2), y0 - tick - st.margin / 2);
-    }
+    drawMapLegend(img, panel, st, panelX, area.y, pathAsLine);
+    drawScaleBar(img, panel, st, v, area, panelX);
     for (size_t i = 0; i < panel.noteLines.size(); i++)
     {
         const int y = area.y + panel.noteTop + int(i) * st.rowHeight + st.rowHeight / 2;
