@@ -5,12 +5,12 @@ Usage: python3 scripts/long-functions.py [--max N] [--all] [PATH ...]
        (default paths: libacslam/src apps; run from the repository root)
 
 A heuristic, not a parser: comments, strings, character literals and preprocessor lines are
-blanked, then braces are matched. A `{` outside any function body opens a function when the text before it (back to the
-previous `;`, `{` or `}`) has a parenthesised parameter list and is not a namespace, class, enum,
-control statement or initialiser. A definition's length runs from the line of its name to the line
-of its closing brace, both included. Lambdas and local classes count as part of their function.
-Functions named `declarations` (the option tables) are exempt. Prints `path:line: name N lines`
-per long function, longest first; exits 1 when it lists any.
+blanked, then braces are matched. A `{` outside any function body opens a function when the text
+before it (back to the previous `;`, `{` or `}`) has a parenthesised parameter list and is not a
+namespace, class, enum, control statement or initialiser. A definition's length runs from the
+line of its name to the line of its closing brace, both included. Lambdas and local classes count
+as part of their function. Functions named `declarations` (the option tables) are exempt.
+Prints `path:line: name N lines` per long function, longest first; exits 1 when it lists any.
 """
 import argparse
 import os
@@ -98,7 +98,8 @@ def function_name(header):
             angle -= 1
         if c == "(" and depth == 0 and angle == 0:
             before = h[:j].rstrip()
-            m = re.search(r"((?:[A-Za-z_~][\w]*\s*::\s*)*(?:operator\s*[@\S]+|~?[A-Za-z_]\w*))$", before)
+            name_re = r"((?:[A-Za-z_~][\w]*\s*::\s*)*(?:operator\s*[@\S]+|~?[A-Za-z_]\w*))$"
+            m = re.search(name_re, before)
             if not m:
                 return None
             name = re.sub(r"\s+", "", m.group(1))
