@@ -38,11 +38,15 @@ acslam_layer(filter
   src/filter/MotionModel.cpp
   src/filter/JointCompatibility.cpp
   src/filter/LoopClosure.cpp
+  src/filter/FastSlamOptions.cpp
   src/filter/FastSlamPdf.cpp
-  src/filter/FastSlamPdf_association.cpp
-  src/filter/FastSlamPdf_TOptions.cpp
-  src/filter/FastSlamPdf_map.cpp
-  src/filter/FastSlamPdf_closure.cpp
+  src/filter/step/Measurements.cpp
+  src/filter/step/ParticleStep.cpp
+  src/filter/step/Prior.cpp
+  src/filter/step/Closure.cpp
+  src/filter/step/Association.cpp
+  src/filter/step/Map.cpp
+  src/filter/step/Bookkeeping.cpp
 )
 target_link_libraries(acslam_filter PUBLIC mrpt::obs Eigen3::Eigen)
 

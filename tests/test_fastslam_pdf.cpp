@@ -16,6 +16,7 @@
 #include <limits>
 #include <tuple>
 
+#include "filter/detail/StepTypes.h"
 #include "rawlog_fixtures.h"
 #include "test_common.h"
 
@@ -109,12 +110,12 @@ TEST_CASE("std_range_per_m: the range variance grows with the measured range", "
     FastSlamPdf pdf(1);
     const auto sf = measurementFrame({{1.0f, 0.0f, -1}, {5.0f, 0.0f, -1}});
     pdf.options.std_range_per_m = 0.05;  // the observation's own sigma is 0.01 m
-    const auto m = pdf.measurementsOf(*sf);
+    const auto m = step::measurementsOf(pdf.options, *sf);
     REQUIRE(m.size() == 2);
     CHECK(m[0].R(0, 0) == Approx(mrpt::square(0.01 + 0.05 * 1.0)).epsilon(1e-6));
     CHECK(m[1].R(0, 0) == Approx(mrpt::square(0.01 + 0.05 * 5.0)).epsilon(1e-6));
     pdf.options.std_range = 0.1;  // an override of the base sigma too
-    CHECK(pdf.measurementsOf(*sf)[1].R(0, 0) == Approx(mrpt::square(0.1 + 0.25)));
+    CHECK(step::measurementsOf(pdf.options, *sf)[1].R(0, 0) == Approx(mrpt::square(0.1 + 0.25)));
 }
 
 TEST_CASE("powFactor raises each step's likelihood to that power in the weights", "[slam]")

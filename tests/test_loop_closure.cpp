@@ -20,6 +20,7 @@
 #include <functional>
 #include <vector>
 
+#include "filter/detail/LoopCloser.h"
 #include "test_common.h"
 
 using namespace acslam;

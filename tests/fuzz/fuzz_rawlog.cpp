@@ -47,15 +47,14 @@ bool writeInput(const uint8_t* data, size_t size)
     return std::fclose(f) == 0 && ok;
 }
 
-/** The filter configuration, picked by the input's size so that every algorithm and both of
- * MRPT's proposal hooks see every kind of rawlog. */
+/** The filter configuration, picked by the input's size so that every algorithm, with and
+ * without landmark IDs, sees every kind of rawlog. */
 acslam::SlamConfig configFor(size_t size)
 {
     acslam::SlamConfig cfg;
     cfg.slam.algorithm = static_cast<acslam::Algorithm>(size % 4);
     cfg.slam.use_landmark_ids = (size / 4) % 2 == 1;
-    cfg.pf.PF_algorithm = (size / 8) % 2 == 0 ? mrpt::bayes::CParticleFilter::pfStandardProposal
-                                              : mrpt::bayes::CParticleFilter::pfOptimalProposal;
+    cfg.pf.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
     cfg.pf.sampleSize = 6;
     cfg.slam.min_particles = 3;
     cfg.slam.max_particles = 8;

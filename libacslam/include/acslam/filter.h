@@ -7,6 +7,7 @@
 #pragma once
 
 #include <acslam/filter/Drift.h>
+#include <acslam/filter/FastSlamOptions.h>
 #include <acslam/filter/FastSlamPdf.h>
 #include <acslam/filter/Genealogy.h>
 #include <acslam/filter/JointCompatibility.h>

@@ -109,12 +109,36 @@ SlamResult runBaseline(const SlamConfig& config, const Rawlog& rawlog, const Ste
 /** The filter over every step: estimates, particle counts, CPU time and the final map. */
 }  // namespace
 
-ConfiguredFilter::ConfiguredFilter(const SlamConfig& config) : pdf(config.pf.sampleSize)
+ConfiguredFilter::ConfiguredFilter(const SlamConfig& config)
+    : pdf(config.pf.sampleSize),
+      estimate(config.run.estimate),
+      processCpu(config.slam.num_threads > 1)
 {
     pdf.options = config.slam;
     pdf.setSeed(config.run.random_seed);
     pf.m_options = config.pf;
     pf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+}
+
+StepRecord ConfiguredFilter::step(const mrpt::obs::CActionCollection* action,
+                                  const mrpt::obs::CSensoryFrame* sf)
+{
+    // With worker threads the step's CPU is that of every thread of the process.
+    const auto cpu = processCpu ? detail::processCpuSeconds : detail::threadCpuSeconds;
+    const double t0 = cpu();
+    pf.executeOn(pdf, action, sf);
+    StepRecord rec;
+    rec.cpu_s = cpu() - t0;
+    const FilterEstimate e = pdf.estimate(estimate);
+    rec.pose = e.pose;
+    rec.pose_cov = e.cov;
+    rec.ancestor_depth = e.ancestorDepth;
+    rec.weight_exponent = e.weightExponent;
+    rec.particles = pdf.particlesCount();
+    rec.ess = effectiveSampleSize(pdf.logWeights());
+    rec.landmarks = pdf.bestParticle().landmarks.size();
+    rec.closures = pdf.lastStepClosures();
+    return rec;
 }
 
 namespace
@@ -150,32 +174,17 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
     for (size_t k = 0; k < rawlog.steps.size(); k++)
     {
         const Step& step = rawlog.steps[k];
-        // With worker threads the step's CPU is that of every thread of the process.
-        const auto cpu =
-            config.slam.num_threads > 1 ? detail::processCpuSeconds : detail::threadCpuSeconds;
-        const double t0 = cpu();
+        StepRecord rec;
         try
         {
-            pf.executeOn(pdf, step.action.get(), step.frame.get());
+            rec = filter.step(step.action.get(), step.frame.get());
         }
         catch (const std::exception& e)
         {
             throw std::runtime_error(rawlog.path + ": entry " + std::to_string(step.entry) + ": " +
                                      detail::innermostMessage(e));
         }
-        StepRecord rec;
-        rec.pose = config.effectiveEstimate() == PoseEstimate::BestParticle
-                       ? pdf.bestParticle().mean
-                       : pdf.weightedMeanPose();
-        rec.cpu_s = cpu() - t0;
         rec.time = stepTime(step, k);
-        rec.particles = pdf.particlesCount();
-        rec.ess = effectiveSampleSize(pdf.logWeights());
-        rec.landmarks = pdf.bestParticle().landmarks.size();
-        rec.pose_cov = pdf.weightedPoseCovariance();
-        rec.closures = pdf.lastStepClosures();
-        rec.ancestor_depth = pdf.commonAncestorDepth();
-        rec.weight_exponent = pdf.lastWeightExponent();
         r.filter_cpu_s += rec.cpu_s;
         sumParticles += rec.particles;
         r.min_particles = std::min(r.min_particles, rec.particles);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file SlamRun_config.cpp
  * @brief A run's configuration: SlamRunOptions ([SLAM_App]) and SlamConfig, loaded from and
- * saved to INI files (every section's keys declared once, as in FastSlamPdf_TOptions.cpp).
+ * saved to INI files (every section's keys declared once, as in FastSlamOptions.cpp).
  */
 #include <acslam/evaluation/SlamRun.h>
 #include <mrpt/config/CConfigFileMemory.h>
@@ -30,13 +30,12 @@ const std::vector<detail::Option<CParticleFilter::TParticleFilterOptions>>& pfDe
     static const std::vector<detail::Option<O>> all{
         option<O>(
             "PF_algorithm", &O::PF_algorithm,
-            "pfStandardProposal | pfOptimalProposal: both run [FastSLAM] algorithm",
-            [](CParticleFilter::TParticleFilterAlgorithm a) {
-                return a == CParticleFilter::pfStandardProposal ||
-                       a == CParticleFilter::pfOptimalProposal;
-            },
-            "must be pfStandardProposal or pfOptimalProposal ([FastSLAM] algorithm picks the "
-            "algorithm)"),
+            "pfStandardProposal: the proposal is [FastSLAM] algorithm's (FastSLAM2 is the "
+            "optimal one)",
+            [](CParticleFilter::TParticleFilterAlgorithm a)
+            { return a == CParticleFilter::pfStandardProposal; },
+            "must be pfStandardProposal (the proposal is [FastSLAM] algorithm's: FastSLAM2 is "
+            "the optimal one)"),
         option<O>("resamplingMethod", &O::resamplingMethod,
                   "prMultinomial | prStratified | prSystematic | prResidual: the draw of "
                   "[FastSLAM] resampling_selection = Proportional"),

@@ -10,8 +10,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "detail/cpu_time.h"
-
 namespace acslam
 {
 void runSoak(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir, size_t steps,
@@ -46,11 +44,9 @@ void runSoak(const mrpt::config::CConfigFileBase& ini, const std::string& iniDir
         const TPose2D* previous = k > 0 ? &path[(k - 1) % period] : nullptr;
         const DatasetStep step = sim.simulateStep(
             previous, truth, so.start_time + k * sim.stepPeriod(), rng, clutterRng);
-        const double t0 = detail::threadCpuSeconds();
-        filter.pf.executeOn(pdf, k > 0 ? step.action.get() : nullptr, step.frame.get());
-        cpu += detail::threadCpuSeconds() - t0;
-        const TPose2D est = pdf.bestParticle().mean;
-        sumSq += std::pow(est.x - truth.x, 2) + std::pow(est.y - truth.y, 2);
+        const StepRecord rec = filter.step(k > 0 ? step.action.get() : nullptr, step.frame.get());
+        cpu += rec.cpu_s;
+        sumSq += std::pow(rec.pose.x - truth.x, 2) + std::pow(rec.pose.y - truth.y, 2);
         inWindow++;
         if ((k + 1) % every == 0 || k + 1 == steps)
         {

@@ -12,10 +12,7 @@ namespace acslam
 {
 Matrix3 predictDrift(const Matrix3& D, const TPose2D& pose, const TPose2D& u, const Matrix3& noise)
 {
-    const double c = std::cos(pose.phi), s = std::sin(pose.phi);
-    Matrix3 F = Matrix3::Identity();
-    F(0, 2) = -u.x * s - u.y * c;
-    F(1, 2) = u.x * c - u.y * s;
+    const Matrix3 F = composeJacobianPose(pose, u);
     return F * D * F.transpose() + noise;
 }
 

@@ -3,7 +3,7 @@
  * @brief The drift gate, the joint match, the relaxation of the loop and the merging of the
  * landmarks it makes coincide.
  */
-#include <acslam/filter/LoopClosure.h>
+#include "filter/detail/LoopCloser.h"
 
 #include <mrpt/math/distributions.h>
 

@@ -6,24 +6,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
 namespace acslam
 {
-namespace
+std::vector<double> relativeWeights(const std::vector<double>& logW)
 {
-/** Linear weights normalized to sum 1. */
-std::vector<double> normalizedWeights(const std::vector<double>& logW)
-{
-    const double maxLogW = *std::max_element(logW.begin(), logW.end());
+    double maxLogW = -std::numeric_limits<double>::infinity();
+    for (const double lw : logW) maxLogW = std::max(maxLogW, lw);
     std::vector<double> w(logW.size());
     for (size_t i = 0; i < w.size(); i++) w[i] = std::exp(logW[i] - maxLogW);
+    return w;
+}
+
+std::vector<double> normalizedWeights(const std::vector<double>& logW)
+{
+    std::vector<double> w = relativeWeights(logW);
     const double sum = std::accumulate(w.begin(), w.end(), 0.0);
     for (double& x : w) x /= sum;
     return w;
 }
-}  // namespace
 
 double effectiveSampleSize(const std::vector<double>& logW)
 {

@@ -39,6 +39,15 @@ Matrix3 composeJacobianIncrement(const TPose2D& a)
     return J;
 }
 
+Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b)
+{
+    const double c = std::cos(a.phi), s = std::sin(a.phi);
+    Matrix3 F = Matrix3::Identity();
+    F(0, 2) = -b.x * s - b.y * c;
+    F(1, 2) = b.x * c - b.y * s;
+    return F;
+}
+
 SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor)
 {
     const double c = std::cos(x.phi), s = std::sin(x.phi);

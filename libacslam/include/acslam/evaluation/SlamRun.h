@@ -19,14 +19,6 @@
 
 namespace acslam
 {
-/** Which pose a step reports. */
-enum class PoseEstimate
-{
-    Auto,          //!< WeightedMean; with [FastSLAM] preset = Paper, BestParticle (the paper's)
-    BestParticle,  //!< the heaviest particle's pose (as in the paper)
-    WeightedMean   //!< the weighted mean of all particles
-};
-
 /** What a run runs. */
 enum class Method
 {
@@ -90,12 +82,7 @@ struct SlamConfig
      * fails before the run starts. */
     void validate() const;
     /** run.estimate with Auto resolved for slam.preset. */
-    PoseEstimate effectiveEstimate() const
-    {
-        if (run.estimate != PoseEstimate::Auto) return run.estimate;
-        return slam.preset == Preset::Paper ? PoseEstimate::BestParticle
-                                            : PoseEstimate::WeightedMean;
-    }
+    PoseEstimate effectiveEstimate() const { return resolveEstimate(run.estimate, slam.preset); }
     /** Writes all four sections, every key commented with its meaning and units. */
     void saveToIni(mrpt::config::CConfigFileBase& ini) const;
 };
@@ -181,8 +168,16 @@ struct SlamResult
 struct ConfiguredFilter
 {
     explicit ConfiguredFilter(const SlamConfig& config);
+    /** One step of the filter and what it reports: [SLAM_App] estimate's pose with its
+     * covariance (FastSlamPdf::estimate()), the particle count, ESS, landmarks, loop closures
+     * and the step's CPU time (the thread's; with num_threads > 1 the process's). `time` is
+     * left to the caller. */
+    StepRecord step(const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf);
+
     FastSlamPdf pdf;
     mrpt::bayes::CParticleFilter pf;
+    PoseEstimate estimate;  //!< [SLAM_App] estimate (Auto: resolved by the PDF)
+    bool processCpu;        //!< num_threads > 1: a step's CPU is the process's
 };
 
 /** What a run reads, loaded once (a comparison runs many seeds on it). */
@@ -267,10 +262,4 @@ MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Method)
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::FastSLAM, "FastSLAM");
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_EKF, "MRPT_EKF");
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_RBPF, "MRPT_RBPF");
-MRPT_ENUM_TYPE_END()
-
-MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::PoseEstimate)
-MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::Auto, "Auto");
-MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::BestParticle, "BestParticle");
-MRPT_FILL_ENUM_CUSTOM_NAME(PoseEstimate::WeightedMean, "WeightedMean");
 MRPT_ENUM_TYPE_END()

@@ -14,6 +14,13 @@
 
 namespace acslam
 {
+/** Linear weights from log-weights, up to one common factor: exp(logW_i - max logW) (the
+ * heaviest is 1; -inf gives 0). What every weighted sum of particles starts from. */
+std::vector<double> relativeWeights(const std::vector<double>& logW);
+
+/** Linear weights normalized to sum 1 (relativeWeights() over their sum). */
+std::vector<double> normalizedWeights(const std::vector<double>& logW);
+
 /** ESS = M / (1 + cv^2), cv^2 = (1/M) sum (M w_i - 1)^2 (eq. 9-10), with w the weights
  * normalized from the log-weights `logW` (any offset). In [1, M]; 0 for an empty set. */
 double effectiveSampleSize(const std::vector<double>& logW);

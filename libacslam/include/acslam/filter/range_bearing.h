@@ -37,6 +37,10 @@ TPose2D between(const TPose2D& a, const TPose2D& b);
 /** Jacobian of compose(a, b) with respect to b (a rotation by a.phi). */
 Matrix3 composeJacobianIncrement(const TPose2D& a);
 
+/** Jacobian of compose(a, b) with respect to a: the identity but for the heading column,
+ * which turns b's displacement (a pose covariance moved by an increment b: F P F^T). */
+Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b);
+
 /** A predicted measurement and the Jacobians of g at the linearization point. */
 struct RangeBearingPrediction
 {

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-/** @file FastSlamPdf_association.cpp
- * @brief FastSlamPdf's data association: the gate (accepted(), gateRadii()), one landmark
- * against a measurement (evaluateLandmark()), the best landmark of one measurement
+/** @file Association.cpp
+ * @brief Stage 3 of a particle's step, data association: the gate (accepted(), gateRadii()), one
+ * landmark against a measurement (evaluateLandmark()), the best landmark of one measurement
  * (associate()) and the exclusive assignment of a whole scan (planScan(), associateInScan());
  * the weights of what is associated or not.
  */
-#include <acslam/filter/FastSlamPdf.h>
 
 #include <algorithm>
 #include <array>
@@ -15,40 +14,42 @@
 
 #include <Eigen/LU>
 
-namespace acslam
+#include "filter/detail/ParticleStep.h"
+
+namespace acslam::step
 {
-bool FastSlamPdf::accepted(double logLik, double mahalanobis2) const
+bool ParticleStep::accepted(double logLik, double mahalanobis2) const
 {
-    if (options.association_threshold_type == ThresholdType::Mahalanobis)
-        return mahalanobis2 <= options.association_threshold * options.association_threshold;
-    return logLik >= options.association_threshold;
+    if (m_opt.association_threshold_type == ThresholdType::Mahalanobis)
+        return mahalanobis2 <= m_opt.association_threshold * m_opt.association_threshold;
+    return logLik >= m_opt.association_threshold;
 }
 
-double FastSlamPdf::weightOf(const Association& a, Scratch& scratch) const
+double ParticleStep::weightOf(const Association& a)
 {
-    scratch.nisSum += a.ll.mahalanobis2;
-    scratch.nisCount++;
-    return robustLogLik(a.ll, options.likelihood_dof);
+    m_scratch.nisSum += a.ll.mahalanobis2;
+    m_scratch.nisCount++;
+    return robustLogLik(a.ll, m_opt.likelihood_dof);
 }
 
-bool FastSlamPdf::notApplied(const Association& a, const Measurement& m, double& logLik) const
+bool ParticleStep::notApplied(const Association& a, const Measurement& m, double& logLik) const
 {
     if (a.outlier)
-        logLik += robustLogLik(a.ll, options.likelihood_dof);  // weighed all the same
+        logLik += robustLogLik(a.ll, m_opt.likelihood_dof);  // weighed all the same
     else if (a.ambiguous)
         logLik += newLandmarkLogWeight(m);  // as a measurement no landmark explains
     return a.outlier || a.ambiguous;
 }
 
-double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
+double ParticleStep::newLandmarkLogWeight(const Measurement& m) const
 {
-    if (options.association_threshold_type == ThresholdType::LogLikelihood)
-        return options.association_threshold;
+    if (m_opt.association_threshold_type == ThresholdType::LogLikelihood)
+        return m_opt.association_threshold;
     // The likelihood of a measurement at the gate under the sensor noise alone:
     GaussianLogLik atGate =
-        gaussianLogLik2({options.association_threshold, 0.0}, Matrix2::Identity());
+        gaussianLogLik2({m_opt.association_threshold, 0.0}, Matrix2::Identity());
     atGate.logLik -= 0.5 * std::log(m.R.determinant());
-    return robustLogLik(atGate, options.likelihood_dof);
+    return robustLogLik(atGate, m_opt.likelihood_dof);
 }
 
 /* Why the radii are safe. Let p_s be the sensor position, z = (z_r, z_b) the measurement and
@@ -66,16 +67,16 @@ double FastSlamPdf::newLandmarkLogWeight(const Measurement& m) const
  *   at r = rMax: lateral.
  * The landmark lies within |z_r - r| + 2 r |sin(delta/2)| <= dr + lateral of c. The visibility
  * check of CESLAM/ACSLAM only rejects more. A relative margin covers rounding. */
-bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov,
-                            const Measurement& m,
-                            std::array<double, SharedLandmarkMap::kTiers>& radius) const
+bool ParticleStep::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov,
+                             const Measurement& m,
+                             std::array<double, SharedLandmarkMap::kTiers>& radius) const
 {
-    const double T = options.association_threshold;
-    double g2 = options.association_threshold_type == ThresholdType::Mahalanobis
+    const double T = m_opt.association_threshold;
+    double g2 = m_opt.association_threshold_type == ThresholdType::Mahalanobis
                     ? T * T
                     : -2 * T - 2 * std::log(2 * M_PI) - std::log(m.R.determinant());
     if (std::isnan(g2)) return false;
-    g2 = std::max(g2, mrpt::square(options.new_landmark_threshold));  // no-man's-land too
+    g2 = std::max(g2, mrpt::square(m_opt.new_landmark_threshold));  // no-man's-land too
     const double g = std::sqrt(std::max(g2, 0.0));
     double Lxy = 0, C = 0, Spp = 0;
     if (poseCov)
@@ -109,18 +110,18 @@ bool FastSlamPdf::gateRadii(const SharedLandmarkMap& map, const Matrix3* poseCov
     return true;
 }
 
-bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const SensorInWorld& sw,
-                                   const Matrix3* poseCov, const Measurement& m, size_t i,
-                                   bool checkVisibility, Association& out) const
+bool ParticleStep::evaluateLandmark(const FastSlamParticle& p, const SensorInWorld& sw,
+                                    const Matrix3* poseCov, const Measurement& m, size_t i,
+                                    bool checkVisibility, Association& out) const
 {
     const Landmark& lm = p.landmarks[i];
     const RangeBearingPrediction pred = predictMeasurement(sw, lm.mean);
     const Matrix2 Q = innovationCovariance(lm, pred, m.R);
     Matrix2 S = Q;
     if (poseCov) S += pred.H_x * (*poseCov) * pred.H_x.transpose();
-    if (checkVisibility && !options.use_landmark_ids)  // a known ID is seen, wherever predicted
+    if (checkVisibility && !m_opt.use_landmark_ids)  // a known ID is seen, wherever predicted
     {
-        const double k = options.visibility_margin_sigma;
+        const double k = m_opt.visibility_margin_sigma;
         const double dr = k * std::sqrt(S(0, 0)), db = k * std::sqrt(S(1, 1));
         if (pred.z[0] + dr < m.minRange) return false;
         if (m.maxRange > 0 && pred.z[0] - dr > m.maxRange) return false;
@@ -130,39 +131,38 @@ bool FastSlamPdf::evaluateLandmark(const FastSlamParticle& p, const SensorInWorl
     return true;
 }
 
-FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlamParticle& p,
-                                                const TPose2D& x, const Matrix3* poseCov,
-                                                const Measurement& m, bool checkVisibility,
-                                                uint32_t measurement) const
+Association ParticleStep::associate(const FastSlamParticle& p, const TPose2D& x,
+                                    const Matrix3* poseCov, const Measurement& m,
+                                    uint32_t measurement)
 {
     Association best;
     double nearest2 = std::numeric_limits<double>::infinity();  // smallest d^2 seen
     // Unknown IDs: no landmark accepted, but one within new_landmark_threshold: ambiguous.
     const auto finish = [&]
     {
-        best.ambiguous = best.index < 0 && nearest2 < mrpt::square(options.new_landmark_threshold);
+        best.ambiguous = best.index < 0 && nearest2 < mrpt::square(m_opt.new_landmark_threshold);
         return best;
     };
     const SensorInWorld sw = sensorInWorld(x, m.sensor);  // once for every landmark
     const auto evaluate = [&](size_t i)
     {
         Association a;
-        if (!evaluateLandmark(p, sw, poseCov, m, i, checkVisibility, a)) return;
+        if (!evaluateLandmark(p, sw, poseCov, m, i, m_traits.checksVisibility, a)) return;
         nearest2 = std::min(nearest2, a.ll.mahalanobis2);
         if (!accepted(a.ll.logLik, a.ll.mahalanobis2)) return;
         if (measurement != kNoPairs)
-            scratch.pairs.push_back({a.ll.logLik, measurement, static_cast<uint32_t>(i)});
+            m_scratch.pairs.push_back({a.ll.logLik, measurement, static_cast<uint32_t>(i)});
         if (a.ll.logLik > best.ll.logLik) best = a;
     };
-    if (options.use_landmark_ids)
+    if (m_opt.use_landmark_ids)
     {
-        const int index = m_knownIds.find(m.id);
+        const int index = m_ctx.knownIds.find(m.id);
         if (index >= 0 && static_cast<size_t>(index) < p.landmarks.size())
         {
             evaluateLandmark(p, sw, poseCov, m, static_cast<size_t>(index), false, best);
-            const double g = options.known_id_gate;
+            const double g = m_opt.known_id_gate;
             best.outlier = g > 0 && !(best.ll.mahalanobis2 <= g * g);
-            scratch.outliers += best.outlier;
+            m_scratch.outliers += best.outlier;
         }
         return best;
     }
@@ -176,57 +176,54 @@ FastSlamPdf::Association FastSlamPdf::associate(Scratch& scratch, const FastSlam
     const double cx = sw.px + m.z[0] * std::cos(a), cy = sw.py + m.z[0] * std::sin(a);
     const double pad = 1e-9 * (1 + std::abs(cx) + std::abs(cy));  // rounding of c
     for (double& r : radius) r += pad;
-    p.landmarks.candidatesNear(cx, cy, radius, scratch.candidates);
-    for (const uint32_t i : scratch.candidates) evaluate(i);  // ascending: ties as before
+    p.landmarks.candidatesNear(cx, cy, radius, m_scratch.candidates);
+    for (const uint32_t i : m_scratch.candidates) evaluate(i);  // ascending: ties as before
     return finish();
 }
 
-void FastSlamPdf::planScan(Scratch& scratch, const FastSlamParticle& p, const TPose2D& x,
-                           const Matrix3* poseCov, const std::vector<Measurement>& measurements,
-                           bool checkVisibility) const
+void ParticleStep::planScan(const FastSlamParticle& p, const TPose2D& x, const Matrix3* poseCov)
 {
+    const std::vector<Measurement>& measurements = m_ctx.measurements;
     const auto n = static_cast<uint32_t>(measurements.size());
-    scratch.order.resize(n);
-    std::iota(scratch.order.begin(), scratch.order.end(), 0u);
-    scratch.plan.clear();
-    if (!options.exclusive_association || options.use_landmark_ids || n < 2) return;
+    m_scratch.order.resize(n);
+    std::iota(m_scratch.order.begin(), m_scratch.order.end(), 0u);
+    m_scratch.plan.clear();
+    if (!m_opt.exclusive_association || m_opt.use_landmark_ids || n < 2) return;
     // Every gated (measurement, landmark) pair at the prior pose, then the most likely first:
     // each measurement and each landmark used at most once.
-    scratch.pairs.clear();
-    scratch.plan.assign(n, Association{});
+    m_scratch.pairs.clear();
+    m_scratch.plan.assign(n, Association{});
     for (uint32_t j = 0; j < n; j++)
-        scratch.plan[j] = associate(scratch, p, x, poseCov, measurements[j], checkVisibility, j);
-    std::stable_sort(scratch.pairs.begin(), scratch.pairs.end(),
+        m_scratch.plan[j] = associate(p, x, poseCov, measurements[j], j);
+    std::stable_sort(m_scratch.pairs.begin(), m_scratch.pairs.end(),
                      [](const Pair& a, const Pair& b) { return a.logLik > b.logLik; });
     // plan[j].index: the landmark assigned (the rest of plan[j] is re-evaluated when applied);
     // -1: none left for it, a new landmark (or ambiguous, as associate() found).
-    for (Association& a : scratch.plan) a.index = -1;
-    scratch.assignedLogLik.assign(n, -std::numeric_limits<double>::infinity());
-    scratch.taken.clear();
-    for (const Pair& q : scratch.pairs)
+    for (Association& a : m_scratch.plan) a.index = -1;
+    m_scratch.assignedLogLik.assign(n, -std::numeric_limits<double>::infinity());
+    m_scratch.taken.clear();
+    for (const Pair& q : m_scratch.pairs)
     {
-        if (scratch.plan[q.measurement].index >= 0 ||
-            std::find(scratch.taken.begin(), scratch.taken.end(), q.landmark) !=
-                scratch.taken.end())
+        if (m_scratch.plan[q.measurement].index >= 0 ||
+            std::find(m_scratch.taken.begin(), m_scratch.taken.end(), q.landmark) !=
+                m_scratch.taken.end())
             continue;
-        scratch.plan[q.measurement].index = static_cast<int>(q.landmark);
-        scratch.assignedLogLik[q.measurement] = q.logLik;
-        scratch.taken.push_back(q.landmark);
+        m_scratch.plan[q.measurement].index = static_cast<int>(q.landmark);
+        m_scratch.assignedLogLik[q.measurement] = q.logLik;
+        m_scratch.taken.push_back(q.landmark);
     }
     // The most confident first: in FastSLAM 2.0 and CESLAM each one corrects the pose for the
     // next.
-    std::stable_sort(scratch.order.begin(), scratch.order.end(),
+    std::stable_sort(m_scratch.order.begin(), m_scratch.order.end(),
                      [&](uint32_t a, uint32_t b)
-                     { return scratch.assignedLogLik[a] > scratch.assignedLogLik[b]; });
+                     { return m_scratch.assignedLogLik[a] > m_scratch.assignedLogLik[b]; });
 }
 
-FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const FastSlamParticle& p,
-                                                      const TPose2D& x, const Matrix3* poseCov,
-                                                      const Measurement& m, uint32_t j,
-                                                      bool checkVisibility) const
+Association ParticleStep::associateInScan(const FastSlamParticle& p, const TPose2D& x,
+                                          const Matrix3* poseCov, const Measurement& m, uint32_t j)
 {
-    if (scratch.plan.empty()) return associate(scratch, p, x, poseCov, m, checkVisibility);
-    const Association& planned = scratch.plan[j];
+    if (m_scratch.plan.empty()) return associate(p, x, poseCov, m);
+    const Association& planned = m_scratch.plan[j];
     if (planned.index < 0) return planned;
     Association a;  // the planned landmark, predicted from the pose as corrected so far
     evaluateLandmark(p, sensorInWorld(x, m.sensor), poseCov, m, static_cast<size_t>(planned.index),
@@ -234,4 +231,4 @@ FastSlamPdf::Association FastSlamPdf::associateInScan(Scratch& scratch, const Fa
     return a;
 }
 
-}  // namespace acslam
+}  // namespace acslam::step

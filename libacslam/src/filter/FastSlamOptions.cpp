@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-/** @file FastSlamPdf_TOptions.cpp
- * @brief INI loading, validation and self-documenting saving of FastSlamPdf::TOptions.
+/** @file FastSlamOptions.cpp
+ * @brief INI loading, validation and self-documenting saving of FastSlamOptions.
  */
-#include <acslam/filter/FastSlamPdf.h>
+#include <acslam/filter/FastSlamOptions.h>
 
 #include "detail/ini.h"
 
@@ -10,7 +10,7 @@ namespace acslam
 {
 namespace
 {
-using O = FastSlamPdf::TOptions;
+using O = FastSlamOptions;
 using detail::degreesOption;
 using detail::option;
 
@@ -246,8 +246,8 @@ const std::vector<detail::Option<O>>& declarations()
 }
 }  // namespace
 
-void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
-                                               const std::string& s)
+void FastSlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c,
+                                         const std::string& s)
 {
     using namespace detail;
     applyPreset(readEnum(c, s, "preset", preset));  // first: the other keys override it
@@ -256,7 +256,7 @@ void FastSlamPdf::TOptions::loadFromConfigFile(const mrpt::config::CConfigFileBa
     validate(s);
 }
 
-void FastSlamPdf::TOptions::validate(const std::string& s) const
+void FastSlamOptions::validate(const std::string& s) const
 {
     using namespace detail;
     checkAll(declarations(), *this, s);
@@ -278,7 +278,7 @@ void FastSlamPdf::TOptions::validate(const std::string& s) const
                "needs use_landmark_ids = false (known landmarks are confirmed)");
 }
 
-void FastSlamPdf::TOptions::applyPreset(Preset p)
+void FastSlamOptions::applyPreset(Preset p)
 {
     preset = p;
     if (p == Preset::Paper)
@@ -306,8 +306,7 @@ void FastSlamPdf::TOptions::applyPreset(Preset p)
     max_particles = 50;
 }
 
-void FastSlamPdf::TOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c,
-                                             const std::string& s) const
+void FastSlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
 {
     detail::writeAll(declarations(), *this, c, s);
     motion.saveToConfigFile(c, s);
