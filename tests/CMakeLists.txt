@@ -32,11 +32,10 @@ endif()
 # test_figures.cpp reads the PNGs back with cv::imread.
 target_link_libraries(acslam_tests PRIVATE ${OpenCV_LIBS})
 target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# A few tests check libacslam's private helpers directly (e.g. data/detail/mrclam_files.h).
+# The tests of private parts (the step's stages, the loop closer, data/detail/mrclam_files.h)
+# include their headers from src/.
 target_include_directories(acslam_tests PRIVATE ${PROJECT_SOURCE_DIR}/libacslam/src)
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
-# The tests of private parts (the step's stages, the loop closer) include their headers from src/.
-target_include_directories(acslam_tests PRIVATE ${PROJECT_SOURCE_DIR}/libacslam/src)
 target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ACSLAM_MRPT_DATASETS="/usr/share/mrpt/datasets"
