@@ -32,7 +32,7 @@ acslam_layer(filter
   src/filter/SharedLandmarkMap.cpp
   src/filter/SharedPath.cpp
   src/filter/Resampling.cpp
-  src/filter/Tempering.cpp
+  src/filter/Flattening.cpp
   src/filter/Genealogy.cpp
   src/filter/Drift.cpp
   src/filter/MotionModel.cpp

@@ -148,8 +148,8 @@ if run consistency; then
   table consistency-pow01 bash scripts/seed-table.sh -t consistency-pow01 -a "$PF" -s "$NODRIFT" \
     -s "PF_options.powFactor 0.1" $ALL
   for f in 0.5 0.95; do
-    table consistency-tempering-$f bash scripts/seed-table.sh -t consistency-tempering-$f -a "$PF" \
-      -s "$NODRIFT" -s "FastSLAM.tempering_ess_floor $f" $ALL
+    table consistency-flattening-$f bash scripts/seed-table.sh -t consistency-flattening-$f -a "$PF" \
+      -s "$NODRIFT" -s "FastSLAM.flattening_ess_floor $f" $ALL
   done
   table consistency-carry bash scripts/seed-table.sh -t consistency-carry -a "ACSLAM CESLAM" \
     -s "FastSLAM.carry_pose_covariance true" $ALL

@@ -1,21 +1,27 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /** @file test_consistency.cpp
  * @brief The honesty of the stated uncertainty: the coverage and error-over-std metrics, the
- * particles' genealogy (common-ancestor depth), adaptive tempering, and the drift covariance
- * (its chain model by hand, and on the paper world: the same estimates, a 95 % ellipse that
- * holds the truth).
+ * particles' genealogy (common-ancestor depth), adaptive likelihood flattening, and the drift
+ * covariance (its chain model by hand, and on the paper world: the same estimates, a 95 % ellipse
+ * that holds the truth).
  */
 #include <acslam/data/RawlogReader.h>
 #include <acslam/evaluation/SlamRun.h>
 #include <acslam/filter/Drift.h>
+#include <acslam/filter/Flattening.h>
 #include <acslam/filter/Genealogy.h>
-#include <acslam/filter/Tempering.h>
+#include <acslam/filter/Resampling.h>
+#include <mrpt/obs/CSensoryFrame.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "rawlog_fixtures.h"
 #include "test_common.h"
 
 using namespace acslam;
@@ -75,23 +81,26 @@ TEST_CASE("genealogy: the depth of the most recent common ancestor", "[consisten
     CHECK(h.commonAncestorDepth(Genealogy::kMaxEvents + 9, 3) == Genealogy::kMaxEvents);
 }
 
-TEST_CASE("adaptive tempering keeps the step's conditional ESS at the floor", "[consistency]")
+TEST_CASE("adaptive likelihood flattening keeps the step's conditional ESS at the floor",
+          "[consistency]")
 {
     const std::vector<double> before(4, 0.0), step = {0, -10, -10, -10};
     CHECK(conditionalEssShare(before, {1, 1, 1, 1}, 1.0) == Approx(1.0));
     const double full = conditionalEssShare(before, step, 1.0);
     CHECK(full < 0.3);  // one particle takes nearly all the weight
-    CHECK(temperingExponent(before, step, 0.0, 1.0) == 1.0);  // off
-    CHECK(temperingExponent(before, step, 0.2, 1.0) == 1.0);  // already above the floor
-    CHECK(temperingExponent(before, step, 0.5, 0.1) <= 0.1);  // never above powFactor
-    const double e = temperingExponent(before, step, 0.8, 1.0);
-    CHECK(e > 0);
-    CHECK(e < 1);
-    CHECK(conditionalEssShare(before, step, e) >= 0.8);        // at the floor...
-    CHECK(conditionalEssShare(before, step, 1.01 * e) < 0.8);  // ...and the largest such
+    CHECK(flatteningExponent(before, step, 0.0, 1.0) == 1.0);  // off
+    CHECK(flatteningExponent(before, step, 0.2, 1.0) == 1.0);  // already above the floor
+    CHECK(flatteningExponent(before, step, 0.5, 0.1) <= 0.1);  // never above powFactor
+    // By hand: with q = exp(-10 e), the share is (1 + 3q)^2 / (4 (1 + 3 q^2)); at 0.8,
+    // 0.6 q^2 - 6 q + 2.2 = 0, so q = (6 - sqrt(30.72)) / 1.2 and e = -ln(q) / 10 = 0.0964.
+    const double q = (6 - std::sqrt(30.72)) / 1.2;
+    CHECK(conditionalEssShare(before, step, -std::log(q) / 10) == Approx(0.8));
+    const double e = flatteningExponent(before, step, 0.8, 1.0);
+    CHECK(e == Approx(-std::log(q) / 10).epsilon(2e-3));  // bisection to a relative 1e-3
+    CHECK(e <= -std::log(q) / 10);                        // from below: the share holds
     // Offsets of either log-weight vector change nothing.
     const std::vector<double> shifted = {5, 5, 5, 5}, stepShifted = {-3, -13, -13, -13};
-    CHECK(temperingExponent(shifted, stepShifted, 0.8, 1.0) == Approx(e));
+    CHECK(flatteningExponent(shifted, stepShifted, 0.8, 1.0) == Approx(e));
     // The weights before the step count: a particle already negligible does not hold it back.
     const std::vector<double> uneven = {0, -50, -50, -50};
     CHECK(conditionalEssShare(uneven, step, 1.0) == Approx(1.0).epsilon(1e-6));
@@ -173,8 +182,9 @@ TEST_CASE("paper world: the drift covariance keeps every estimate and holds the 
     }
 }
 
-TEST_CASE("paper world: adaptive tempering lowers the exponent on some steps, keeps lineages",
-          "[consistency][slam]")
+TEST_CASE(
+    "paper world: adaptive likelihood flattening lowers the exponent on some steps, keeps lineages",
+    "[consistency][slam]")
 {
     const Rawlog log = readRawlog(std::string(ACSLAM_SOURCE_DIR) + "/datasets/paper-world.rawlog");
     SlamConfig c;
@@ -188,17 +198,182 @@ TEST_CASE("paper world: adaptive tempering lowers the exponent on some steps, ke
     };
     const SlamResult plain = runSlam(c, log, {});
     for (const StepRecord& s : plain.steps) CHECK(*s.weight_exponent == 1.0);
-    c.slam.tempering_ess_floor = 0.95;
-    const SlamResult tempered = runSlam(c, log, {});
+    c.slam.flattening_ess_floor = 0.95;
+    const SlamResult flattened = runSlam(c, log, {});
     size_t lowered = 0;
-    for (const StepRecord& s : tempered.steps)
+    for (const StepRecord& s : flattened.steps)
     {
         CHECK(*s.weight_exponent > 0);
         CHECK(*s.weight_exponent <= 1.0);
         lowered += *s.weight_exponent < 1.0;
     }
-    INFO("steps tempered " << lowered << ", mean ancestor depth " << meanDepth(plain) << " -> "
-                           << meanDepth(tempered));
+    INFO("steps flattened " << lowered << ", mean ancestor depth " << meanDepth(plain) << " -> "
+                            << meanDepth(flattened));
     CHECK(lowered > 10);
-    CHECK(meanDepth(tempered) > 1.5 * meanDepth(plain));
+    CHECK(meanDepth(flattened) > 1.5 * meanDepth(plain));
+}
+
+namespace
+{
+mrpt::obs::CSensoryFrame::Ptr framedIds(const std::vector<std::tuple<float, float, int32_t>>& z)
+{
+    auto o = bearingRange({});
+    for (const auto& [r, b, id] : z)
+    {
+        mrpt::obs::CObservationBearingRange::TMeasurement m;
+        m.range = r, m.yaw = b, m.pitch = 0, m.landmarkID = id;
+        o->sensedData.push_back(m);
+    }
+    return frameOf(o);
+}
+}  // namespace
+
+TEST_CASE("Tournament resampling: the ancestor depth of a run, traced by hand", "[consistency]")
+{
+    // Each particle carries a tag (newLandmarkStep, untouched without measurements): set to its
+    // index before a step, it names after the step the parent each particle was copied from.
+    FastSlamPdf pdf(6);
+    pdf.options.algorithm = Algorithm::FastSLAM1;
+    pdf.options.resampling_schedule = ResamplingSchedule::EveryStep;
+    pdf.options.resampling_selection = ResamplingSelection::Tournament;
+    pdf.options.drift_covariance = false;
+    pdf.setSeed(3);
+    mrpt::bayes::CParticleFilter pf;
+    pf.m_options.adaptiveSampleSize = true;
+    mrpt::random::CRandomGenerator rng(5);
+    const auto empty = mrpt::obs::CSensoryFrame::Create();
+    std::vector<std::vector<uint32_t>> parents(1);  // parents[k]: of the resampling at step k
+    size_t unsortedDraws = 0;
+    for (size_t k = 0; k < 12; k++)
+    {
+        for (size_t i = 0; i < pdf.m_particles.size(); i++)
+        {
+            pdf.m_particles[i].d.newLandmarkStep = static_cast<uint32_t>(i);
+            pdf.m_particles[i].log_w = rng.drawUniform(-3.0, 0.0);
+        }
+        const std::vector<double> logW = pdf.logWeights();
+        pf.executeOn(pdf, nullptr, empty.get());
+        if (k == 0) continue;
+        std::vector<uint32_t> tags;
+        for (const auto& p : pdf.m_particles) tags.push_back(p.d.newLandmarkStep);
+        parents.push_back(tags);
+        // What a tournament of these weights draws comes unsorted most of the time: the case.
+        mrpt::random::CRandomGenerator probe(k);
+        const auto drawn = tournamentSelection(logW, 6, 2, probe);
+        unsortedDraws += !std::is_sorted(drawn.begin(), drawn.end());
+        // By hand: the distinct ancestors of today's particles, one resampling back at a time.
+        std::vector<uint32_t> lineages(pdf.m_particles.size());
+        std::iota(lineages.begin(), lineages.end(), 0u);
+        size_t depth = k + 1;
+        for (size_t j = k; j >= 1; j--)
+        {
+            std::vector<uint32_t> next;
+            for (const uint32_t i : lineages) next.push_back(parents[j][i]);
+            std::sort(next.begin(), next.end());
+            next.erase(std::unique(next.begin(), next.end()), next.end());
+            lineages = next;
+            if (lineages.size() == 1)
+            {
+                depth = k + 1 - j;
+                break;
+            }
+        }
+        INFO("step " << k);
+        CHECK(pdf.commonAncestorDepth() == depth);
+    }
+    CHECK(unsortedDraws > 5);
+}
+
+TEST_CASE("drift covariance: an anchor whose covariance is not finite never resets the drift",
+          "[consistency]")
+{
+    Landmark lm;
+    Matrix3 C = Matrix3::Identity();
+    C(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    anchorLandmark(lm, {1, 2, 0}, C);
+    CHECK(lm.anchor.x == 1.0f);
+    CHECK_FALSE(lm.anchor.covariance().allFinite());  // unknown, not zero (known exactly)
+    DriftUpdate u;
+    u.observe(lm, {5, 2, 0});
+    const Matrix3 D = Matrix3(Vector3(4, 4, 0.1).asDiagonal());
+    CHECK(u.result(D) == D);
+    // A finite anchor does (the landmark was mapped with no drift).
+    Landmark known;
+    anchorLandmark(known, {1, 2, 0}, Matrix3::Zero());
+    DriftUpdate v;
+    v.observe(known, {5, 2, 0});
+    CHECK(v.result(D) == Matrix3::Zero());
+}
+
+TEST_CASE(
+    "drift covariance: a landmark created in a re-observing step records the drift "
+    "predicted before the reset (Drift.h: measured)",
+    "[consistency]")
+{
+    FastSlamPdf pdf(1);
+    pdf.options.algorithm = Algorithm::FastSLAM1;  // maps from the drawn pose: no Gaussian term
+    pdf.options.use_landmark_ids = true;
+    mrpt::bayes::CParticleFilter pf;
+    pf.m_options.adaptiveSampleSize = true;
+    pf.executeOn(pdf, nullptr, framedIds({{2.0f, 0.0f, 1}}).get());  // landmark 1, no drift yet
+    const auto empty = mrpt::obs::CSensoryFrame::Create();
+    for (int k = 0; k < 5; k++) pf.executeOn(pdf, odometry(0.3, 0, 0).get(), empty.get());
+    const Matrix3 grown = pdf.bestParticle().drift;
+    REQUIRE(grown.trace() > 0);
+    // Back at landmark 1 (which resets the drift) while landmark 2 is seen for the first time,
+    // measured before it in the scan.
+    pf.executeOn(pdf, odometry(0, 0, 0).get(), framedIds({{2.0f, 0.5f, 2}, {1.0f, 0.0f, 1}}).get());
+    const FastSlamParticle& p = pdf.bestParticle();
+    REQUIRE(p.landmarks.size() == 2);
+    CHECK(p.drift.trace() < 1e-3 * grown.trace());  // reset by landmark 1's anchor
+    // Landmark 2 records the drift grown up to this step and its motion (no less than `grown`),
+    // not the reset one: the reset one made the paper world's ellipses overconfident.
+    const Matrix3 anchored = p.landmarks[1].anchor.covariance();
+    CHECK(anchored.trace() >= grown.trace());
+    CHECK(anchored.trace() < 1.5 * grown.trace());
+}
+
+TEST_CASE("the filter checks its options before every step, not only the first",
+          "[consistency][options]")
+{
+    FastSlamPdf pdf(2);
+    mrpt::bayes::CParticleFilter pf;
+    pf.m_options.adaptiveSampleSize = true;
+    const auto sf = framedIds({{2.0f, 0.0f, -1}});
+    pf.executeOn(pdf, nullptr, sf.get());
+    pdf.options.association_threshold = -1;  // changed in code after the first step
+    CHECK_THROWS_WITH(pf.executeOn(pdf, nullptr, sf.get()),
+                      Catch::Contains("association_threshold = -1: must be > 0"));
+    pdf.options.association_threshold = 3.7;
+    pf.m_options.PF_algorithm = mrpt::bayes::CParticleFilter::pfOptimalProposal;
+    CHECK_THROWS_WITH(pf.executeOn(pdf, nullptr, sf.get()),
+                      Catch::Contains("set PF_algorithm = pfStandardProposal"));
+}
+
+TEST_CASE("estimate BestParticle: each step's covariance is about the best particle",
+          "[consistency][slam]")
+{
+    const Rawlog log = readRawlog(std::string(ACSLAM_SOURCE_DIR) + "/datasets/paper-world.rawlog");
+    SlamConfig c;
+    c.slam.algorithm = Algorithm::FastSLAM2;
+    c.run.estimate = PoseEstimate::BestParticle;
+    RunInputs in;
+    in.rawlog = log;
+    size_t checked = 0, apart = 0;
+    const SlamResult r = runSlam(
+        c, in, {},
+        [&](const StepView& v)
+        {
+            const StepRecord& rec = v.records->back();
+            const TPose2D best = v.pdf->bestParticle().mean;
+            CHECK(rec.pose.x == best.x);
+            const Matrix3 want = v.pdf->poseCovarianceAbout(best);
+            CHECK((*rec.pose_cov - want).cwiseAbs().maxCoeff() <= 1e-12 * want.norm());
+            // Where the best particle is off the weighted mean, that is not the mean's.
+            apart += (*rec.pose_cov - v.pdf->weightedPoseCovariance()).norm() > 1e-9 * want.norm();
+            checked++;
+            return true;
+        });
+    CHECK(checked == r.steps.size());
+    CHECK(apart > checked / 2);
 }

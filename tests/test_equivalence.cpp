@@ -240,6 +240,7 @@ TEST_CASE("SharedLandmarkMap: eraseByMovingLast keeps contents and grid equal to
         map.push_back(ref.back());
     }
     const SharedLandmarkMap before = map;  // shares chunks: erasing must not touch it
+    const std::vector<Landmark> refBefore = ref;
     for (int k = 0; k < 400; k++)
     {
         if (k % 3 == 0 || ref.empty())
@@ -255,7 +256,25 @@ TEST_CASE("SharedLandmarkMap: eraseByMovingLast keeps contents and grid equal to
     }
     REQUIRE(map.size() == ref.size());
     for (size_t i = 0; i < ref.size(); i++) REQUIRE(map[i].mean == ref[i].mean);
-    REQUIRE(before.size() == 300);
+    // The copy kept its own contents and grid, though it shared every chunk the erasures wrote.
+    REQUIRE(before.size() == refBefore.size());
+    for (size_t i = 0; i < refBefore.size(); i++)
+    {
+        REQUIRE(before[i].mean == refBefore[i].mean);
+        REQUIRE(before[i].cov == refBefore[i].cov);
+    }
+    for (int q = 0; q < 50; q++)
+    {
+        const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);
+        std::array<double, SharedLandmarkMap::kTiers> radius{};
+        radius.fill(rng.drawUniform(0.0, 8.0));
+        std::vector<uint32_t> got, want;
+        before.candidatesNear(cx, cy, radius, got);
+        for (size_t i = 0; i < refBefore.size(); i++)
+            if ((refBefore[i].mean - Vector2(cx, cy)).norm() <= radius[0])
+                want.push_back(static_cast<uint32_t>(i));
+        CHECK(got == want);
+    }
     for (int q = 0; q < 100; q++)
     {
         const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);

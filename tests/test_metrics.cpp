@@ -321,8 +321,9 @@ TEST_CASE("peak memory is positive and covers a touched 64 MiB buffer", "[metric
 {
     CHECK(peakMemoryMiB() > 0);
     std::vector<char> buffer(64 << 20);
-    for (size_t i = 0; i < buffer.size(); i += 4096) buffer[i] = static_cast<char>(i);
-    CHECK(buffer[4096] == static_cast<char>(4096));
+    // Volatile writes: the compiler may not drop the buffer or leave its pages untouched.
+    volatile char* pages = buffer.data();
+    for (size_t i = 0; i < buffer.size(); i += 4096) pages[i] = static_cast<char>(i);
     CHECK(peakMemoryMiB() >= 64);
 }
 
@@ -349,6 +350,30 @@ TEST_CASE("FastSlamPdf pose covariance of hand-placed particle estimates", "[met
     const Matrix3 C = pdf.weightedPoseCovariance();
     CHECK(C(0, 0) == Approx(3.0));
     CHECK(C.cwiseAbs().sum() == Approx(3.0));
+
+    // Each particle's own Gaussian and drift add, weighted: 1/4 A + 3/4 B on top of the spread.
+    Matrix3 A, B;
+    A << 0.4, 0.1, 0, 0.1, 0.2, 0.01, 0, 0.01, 0.04;
+    B << 0.8, -0.2, 0.02, -0.2, 0.6, 0, 0.02, 0, 0.08;
+    pdf.m_particles[0].d.meanCov = A;
+    pdf.m_particles[1].d.drift = B;
+    Matrix3 spread = Matrix3::Zero();
+    spread(0, 0) = 3.0;
+    CHECK((pdf.weightedPoseCovariance() - (spread + 0.25 * A + 0.75 * B)).cwiseAbs().maxCoeff() <
+          1e-12);
+    // About another point (the best particle, x = 4): the offsets are 4 and 0, so the spread is
+    // 1/4 * 16 = 4 in x; the estimate object states that covariance with the best particle.
+    spread(0, 0) = 4.0;
+    const Matrix3 aboutBest = spread + 0.25 * A + 0.75 * B;
+    CHECK((pdf.poseCovarianceAbout({4, 1, 0.2}) - aboutBest).cwiseAbs().maxCoeff() < 1e-12);
+    const FilterEstimate best = pdf.estimate(PoseEstimate::BestParticle);
+    CHECK(best.pose.x == 4.0);
+    CHECK((best.cov - aboutBest).cwiseAbs().maxCoeff() < 1e-12);
+    const FilterEstimate mean = pdf.estimate(PoseEstimate::WeightedMean);
+    CHECK(mean.pose.x == Approx(3.0));
+    CHECK((mean.cov - pdf.weightedPoseCovariance()).cwiseAbs().maxCoeff() == 0.0);
+    pdf.options.preset = Preset::Paper;  // Auto: the best particle under Paper
+    CHECK(pdf.estimate().kind == PoseEstimate::BestParticle);
 }
 
 TEST_CASE("MRPT grid-map RBPF-SLAM with laser beats odometry in a small room", "[baselines]")

@@ -112,6 +112,8 @@ TEST_CASE("INI errors name the section and key", "[options][bad-input]")
     CHECK(contains(errorOf(pf + "[FastSLAM]\nmotion_gaussian_a1 = -1\n"), "motion_gaussian_a1"));
     CHECK(contains(errorOf("[PF_options]\nadaptiveSampleSize=false\n"),
                    "[PF_options] adaptiveSampleSize = false: must be true"));
+    CHECK(contains(errorOf("[PF_options]\nPF_algorithm=pfOptimalProposal\n"),
+                   "PF_algorithm = pfOptimalProposal: must be pfStandardProposal"));
     CHECK(contains(errorOf("[PF_options]\nsampleSize=100\n"),
                    "[PF_options] sampleSize = 100: the count rule starts with"));
     CHECK(contains(errorOf("[PF_options]\nBETA=2\n"), "BETA = 2: must be in [0, 1]"));

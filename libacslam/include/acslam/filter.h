@@ -9,6 +9,7 @@
 #include <acslam/filter/Drift.h>
 #include <acslam/filter/FastSlamOptions.h>
 #include <acslam/filter/FastSlamPdf.h>
+#include <acslam/filter/Flattening.h>
 #include <acslam/filter/Genealogy.h>
 #include <acslam/filter/JointCompatibility.h>
 #include <acslam/filter/LandmarkEKF.h>
@@ -17,5 +18,4 @@
 #include <acslam/filter/Resampling.h>
 #include <acslam/filter/SharedLandmarkMap.h>
 #include <acslam/filter/SharedPath.h>
-#include <acslam/filter/Tempering.h>
 #include <acslam/filter/range_bearing.h>

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -32,8 +33,8 @@ inline std::string resolvePath(const std::string& path, const std::string& baseD
 
 /** Throws std::invalid_argument "[section] key = value: why" unless `ok`. */
 template <typename T>
-void requireKey(bool ok, const std::string& section, const std::string& key, const T& value,
-                const std::string& why)
+void requireKey(bool ok, const std::string& section, std::string_view key, const T& value,
+                std::string_view why)
 {
     if (ok) return;
     std::ostringstream o;

@@ -4,6 +4,7 @@
  * mrpt::slam::CMetricMapBuilderRBPF.
  */
 #include <acslam/evaluation/MrptBaselines.h>
+#include <acslam/filter/Resampling.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -64,17 +66,16 @@ mrpt::obs::CActionCollection::Ptr zeroMotion()
  * heading cross-covariances. */
 std::pair<TPose2D, Matrix3> weightedMeanAndCovariance(const mrpt::poses::CPose3DPDFParticles& pdf)
 {
-    double maxLogW = -std::numeric_limits<double>::infinity();
-    for (const auto& p : pdf.m_particles) maxLogW = std::max(maxLogW, p.log_w);
-    std::vector<double> w;
-    double sw = 0, x = 0, y = 0, c = 0, s = 0;
+    std::vector<double> logW;
+    std::vector<TPose2D> poses;
     for (const auto& p : pdf.m_particles)
     {
-        w.push_back(std::exp(p.log_w - maxLogW));
-        sw += w.back(), x += w.back() * p.d.x, y += w.back() * p.d.y;
-        c += w.back() * std::cos(p.d.yaw), s += w.back() * std::sin(p.d.yaw);
+        logW.push_back(p.log_w);
+        poses.push_back({p.d.x, p.d.y, p.d.yaw});
     }
-    const TPose2D mean{x / sw, y / sw, std::atan2(s, c)};
+    const std::vector<double> w = relativeWeights(logW);
+    const double sw = std::accumulate(w.begin(), w.end(), 0.0);
+    const TPose2D mean = weightedMeanOf(poses, w);
     Matrix3 cov = Matrix3::Zero();
     for (size_t i = 0; i < w.size(); i++)
     {

@@ -85,8 +85,9 @@ const std::vector<detail::Option<O>>& declarations()
                       "by the best-anchored landmark it re-observes) that the reported pose "
                       "covariance adds; the estimates are unchanged"),
             option<O>(
-                "tempering_ess_floor", &O::tempering_ess_floor,
-                "adaptive tempering: each step's likelihoods are raised to the largest exponent "
+                "flattening_ess_floor", &O::flattening_ess_floor,
+                "adaptive likelihood flattening: each step's likelihoods are raised to the largest "
+                "exponent "
                 "(at most [PF_options] powFactor) that keeps the step's conditional ESS at least "
                 "this share of the particle count; 0: the exponent is powFactor",
                 [](double v) { return v >= 0 && v < 1; }, "must be in [0, 1)"),

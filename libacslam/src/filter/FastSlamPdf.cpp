@@ -6,8 +6,8 @@
  */
 #include <acslam/filter/FastSlamPdf.h>
 
+#include <acslam/filter/Flattening.h>
 #include <acslam/filter/Resampling.h>
-#include <acslam/filter/Tempering.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CSensoryFrame.h>
@@ -163,15 +163,10 @@ PoseEstimate resolveEstimate(PoseEstimate kind, Preset preset)
 
 TPose2D FastSlamPdf::weightedMeanPose() const
 {
-    const std::vector<double> w = relativeWeights(logWeights());
-    double sw = 0, x = 0, y = 0, c = 0, s = 0;
-    for (size_t i = 0; i < w.size(); i++)
-    {
-        const TPose2D& m = m_particles[i].d.mean;
-        sw += w[i], x += w[i] * m.x, y += w[i] * m.y;
-        c += w[i] * std::cos(m.phi), s += w[i] * std::sin(m.phi);
-    }
-    return {x / sw, y / sw, std::atan2(s, c)};
+    std::vector<TPose2D> means;
+    means.reserve(m_particles.size());
+    for (const auto& p : m_particles) means.push_back(p.d.mean);
+    return weightedMeanOf(means, relativeWeights(logWeights()));
 }
 
 Matrix3 FastSlamPdf::poseCovarianceAbout(const TPose2D& center) const
@@ -265,10 +260,13 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     if (options.resampling_schedule == ResamplingSchedule::WhenEssLow && ess >= pfOpts.BETA * M)
         return;
     const size_t n = nextParticleCount(ess);
-    const std::vector<size_t> indices =
+    std::vector<size_t> indices =
         options.resampling_selection == ResamplingSelection::Tournament
             ? tournamentSelection(logW, n, options.tournament_size, m_state->rng)
             : proportionalResampling(pfOpts.resamplingMethod, logW, n, m_state->rng);
+    // New particle i is a copy of old particle indices[i] once sorted, as performSubstitution()
+    // orders them (tournament selection draws them in any order): the genealogy records that.
+    std::sort(indices.begin(), indices.end());
     performSubstitution(indices);
     m_state->genealogy.resampled(m_state->steps, indices);
     for (auto& p : m_particles) p.log_w = 0;
@@ -297,7 +295,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
             "(MRPT 2.5.8's resampling leaves stale weights)");
     if (m_particles.empty()) throw std::logic_error("FastSlamPdf has no particles");
     State& s = *m_state;
-    if (s.steps == 0) options.validate();  // options set in code: the INI's errors, up front
+    options.validate();  // options set or changed in code: the INI's errors, before the step
     if (s.steps > 0) resample(pfOpts);
 
     const MotionModel motion = motionOf(action, options.motion);
@@ -384,9 +382,9 @@ void FastSlamPdf::runParticles(const step::StepContext& ctx)
 void FastSlamPdf::weigh(const std::vector<double>& logWBefore, double powFactor)
 {
     State& s = *m_state;
-    // [PF_options] powFactor flattens the step's likelihoods, or less (likelihood_flattening).
+    // [PF_options] powFactor flattens the step's likelihoods, or less (flattening_ess_floor).
     s.weightExponent =
-        temperingExponent(logWBefore, s.stepLogLik, options.tempering_ess_floor, powFactor);
+        flatteningExponent(logWBefore, s.stepLogLik, options.flattening_ess_floor, powFactor);
     for (size_t i = 0; i < m_particles.size(); i++)
         m_particles[i].log_w += s.weightExponent * s.stepLogLik[i];
     recoverFromUnderflow(logWBefore);

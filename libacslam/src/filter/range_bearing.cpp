@@ -39,6 +39,17 @@ Matrix3 composeJacobianIncrement(const TPose2D& a)
     return J;
 }
 
+TPose2D weightedMeanOf(const std::vector<TPose2D>& poses, const std::vector<double>& w)
+{
+    double sw = 0, x = 0, y = 0, c = 0, s = 0;
+    for (size_t i = 0; i < poses.size(); i++)
+    {
+        sw += w[i], x += w[i] * poses[i].x, y += w[i] * poses[i].y;
+        c += w[i] * std::cos(poses[i].phi), s += w[i] * std::sin(poses[i].phi);
+    }
+    return {x / sw, y / sw, std::atan2(s, c)};
+}
+
 Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b)
 {
     const double c = std::cos(a.phi), s = std::sin(a.phi);

@@ -69,11 +69,12 @@ struct SlamConfig
     EkfSlamOptions ekf;
     RbpfSlamOptions rbpf;  //!< random_seed is taken from run.random_seed
 
-    /** The method's name: the [FastSLAM] algorithm, or MRPT_EKF. */
+    /** The method's name: the [FastSLAM] algorithm, MRPT_EKF or MRPT_RBPF. */
     std::string methodName() const;
 
-    /** Loads [SLAM_App], [PF_options], [FastSLAM] and [MRPT_EKF] from `ini`, resolving relative
-     * paths against `baseDir`. A key in one of these sections that none of them knows is an error.
+    /** Loads [SLAM_App], [PF_options], [FastSLAM], [MRPT_EKF] and [MRPT_RBPF] from `ini`, resolving
+     * relative paths against `baseDir`. A key in one of these sections that none of them knows is
+     * an error.
      */
     static SlamConfig fromIni(const mrpt::config::CConfigFileBase& ini,
                               const std::string& baseDir = ".");
@@ -83,7 +84,7 @@ struct SlamConfig
     void validate() const;
     /** run.estimate with Auto resolved for slam.preset. */
     PoseEstimate effectiveEstimate() const { return resolveEstimate(run.estimate, slam.preset); }
-    /** Writes all four sections, every key commented with its meaning and units. */
+    /** Writes all five sections, every key commented with its meaning and units. */
     void saveToIni(mrpt::config::CConfigFileBase& ini) const;
 };
 
@@ -104,7 +105,7 @@ struct StepRecord
      * FastSlamPdf::commonAncestorDepth()); empty: not a particle filter. */
     std::optional<size_t> ancestor_depth;
     /** The exponent of the step's likelihoods in the weights (powFactor, or less with
-     * tempering_ess_floor); empty: not a particle filter. */
+     * flattening_ess_floor); empty: not a particle filter. */
     std::optional<double> weight_exponent;
     ClosureStats closures;  //!< the step's loop closures, over its particles
 };

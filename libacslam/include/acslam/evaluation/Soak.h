@@ -24,7 +24,7 @@ struct SoakReport
     size_t pruned = 0;           //!< landmarks pruned so far (all particles)
     size_t invalid = 0;          //!< measurements skipped as invalid so far
     size_t underflow_steps = 0;  //!< so far
-    double window_rmse_m = 0;    //!< position RMSE of the best particle since the last report
+    double window_rmse_m = 0;    //!< position RMSE of [SLAM_App] estimate since the last report
     double window_cpu_s = 0;     //!< filter CPU since the last report [s]
 };
 

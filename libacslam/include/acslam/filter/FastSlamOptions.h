@@ -171,11 +171,11 @@ struct FastSlamOptions : public mrpt::config::CLoadableOptions
      * covariance, as the paper does). */
     bool carry_pose_covariance = false;
 
-    /** Adaptive tempering (see temperingExponent()): each step's log-likelihoods are
+    /** Adaptive likelihood flattening (see flatteningExponent()): each step's log-likelihoods are
      * multiplied by the largest exponent, at most [PF_options] powFactor, for which the
      * step's conditional ESS stays at least this share of the particle count, so that no
      * single step's measurements collapse the cloud; 0: the exponent is powFactor. */
-    double tempering_ess_floor = 0;
+    double flattening_ess_floor = 0;
 
     /** Every algorithm: each particle keeps a drift covariance (Drift.h), grown by the
      * motion and reset by the best-anchored landmark it re-observes, and the reported pose

@@ -199,7 +199,7 @@ public:
      * (Genealogy::commonAncestorDepth()); 0 before the first step. */
     size_t commonAncestorDepth() const;
     /** The exponent the last step's likelihoods were raised to ([PF_options] powFactor, or
-     * less with likelihood_flattening). */
+     * less with flattening_ess_floor). */
     double lastWeightExponent() const;
 
     /** The step (MRPT's pfStandardProposal). */
@@ -218,7 +218,7 @@ private:
     bool screenClosures(const step::StepContext& ctx) const;
     /** ParticleStep::run() of every particle, in this thread or num_threads workers. */
     void runParticles(const step::StepContext& ctx);
-    /** The step's log-likelihoods, flattened (likelihood_flattening), added to the weights. */
+    /** The step's log-likelihoods, flattened (flattening_ess_floor), added to the weights. */
     void weigh(const std::vector<double>& logWBefore, double powFactor);
     /** Counts an underflow step (see underflowSteps()) given the log weights before it, and
      * makes the weights usable again: NaN ones -inf, all equal if none is finite. */

@@ -14,6 +14,23 @@
 
 namespace acslam
 {
+/** drift_covariance: the pose a landmark was mapped from (its position) and that pose's
+ * world-frame covariance then (see Drift.h), in floats (32 bytes). A zero covariance: the
+ * landmark is known exactly (a given map); an infinite one: unknown, it never anchors a drift. */
+struct LandmarkAnchor
+{
+    float x = 0, y = 0;  //!< the position it was mapped from [m]
+    /** The covariance's upper triangle: xx, xy, xphi, yy, yphi, phiphi [m^2, m rad, rad^2]. */
+    std::array<float, 6> cov{0, 0, 0, 0, 0, 0};
+    /** The covariance as a matrix. */
+    Matrix3 covariance() const
+    {
+        Matrix3 C;
+        C << cov[0], cov[1], cov[2], cov[1], cov[3], cov[4], cov[2], cov[4], cov[5];
+        return C;
+    }
+};
+
 /** A landmark in one particle's map: Gaussian over its 2D position. */
 struct Landmark
 {
@@ -28,9 +45,7 @@ struct Landmark
     uint16_t hits = 0;
     /** Measurements that created or updated it (summed when loop closure merges two). */
     uint32_t observations = 1;
-    /** drift_covariance: the pose it was mapped from (x, y [m]) and that pose's world-frame
-     * covariance then (xx, xy, xphi, yy, yphi, phiphi) (see Drift.h); zero: known exactly. */
-    std::array<float, 8> drift{0, 0, 0, 0, 0, 0, 0, 0};
+    LandmarkAnchor anchor;  //!< drift_covariance: where it was mapped from
 };
 
 /** A particle's landmark map. */

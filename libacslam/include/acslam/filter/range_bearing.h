@@ -12,6 +12,8 @@
 
 #include <mrpt/math/TPose2D.h>
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <cmath>
 
@@ -33,6 +35,10 @@ TPose2D compose(const TPose2D& a, const TPose2D& b);
 
 /** The pose of `b` in the frame of `a` (a^-1 (+) b): the increment from a to b. */
 TPose2D between(const TPose2D& a, const TPose2D& b);
+
+/** The weighted mean of planar poses, circular for the heading, under weights `w` of any scale
+ * (e.g. relativeWeights()). */
+TPose2D weightedMeanOf(const std::vector<TPose2D>& poses, const std::vector<double>& w);
 
 /** Jacobian of compose(a, b) with respect to b (a rotation by a.phi). */
 Matrix3 composeJacobianIncrement(const TPose2D& a);

@@ -57,13 +57,6 @@ struct Pair
 };
 inline constexpr uint32_t kNoPairs = UINT32_MAX;
 
-/** A landmark created this step, anchored once the step's drift is known (drift_covariance). */
-struct NewAnchor
-{
-    uint32_t index;   //!< in the particle's map
-    Matrix3 poseCov;  //!< the pose Gaussian's covariance it was mapped with
-};
-
 /** Buffers of one worker, reused so that the per-measurement loop does not allocate, and the
  * counts it has not yet handed to the PDF. */
 struct Scratch
@@ -76,15 +69,15 @@ struct Scratch
     std::vector<double> assignedLogLik;  //!< per measurement: its assigned pair's
     std::vector<std::pair<int, const Measurement*>> updates;  //!< deferred map updates
     std::vector<uint32_t> seen;                               //!< landmarks associated in this step
-    std::vector<uint32_t> pruned;       //!< landmarks to remove after this step
-    std::vector<NewAnchor> newAnchors;  //!< drift_covariance: this step's new landmarks
-    size_t prunedTotal = 0;             //!< landmarks removed, not yet added to the total
-    size_t outliers = 0;                //!< (particle, measurement) outliers, not yet counted
-    double nisSum = 0;                  //!< meanNis(): not yet counted
+    std::vector<uint32_t> pruned;  //!< landmarks to remove after this step
+    size_t prunedTotal = 0;        //!< landmarks removed, not yet added to the total
+    size_t outliers = 0;           //!< (particle, measurement) outliers, not yet counted
+    double nisSum = 0;             //!< meanNis(): not yet counted
     size_t nisCount = 0;
     ClosureStats closures;  //!< this step's, not yet counted
     /** drift_covariance: the world-frame covariance of the pose new landmarks are mapped
-     * from (the drift plus the pose Gaussian's), which they record (anchorLandmark()). */
+     * from, which they record (anchorLandmark()): the step's drift as predicted, before the
+     * step's re-observations reset it (Drift.h says why), plus the pose Gaussian's. */
     Matrix3 mappedFromCov = Matrix3::Zero();
     /** The earliest step in which a landmark associated this step had last been seen. */
     uint32_t oldestSeen = UINT32_MAX;

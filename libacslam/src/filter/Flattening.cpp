@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-/** @file Tempering.cpp
- * @brief The conditional ESS of a tempered step and the exponent that keeps it above a floor.
+/** @file Flattening.cpp
+ * @brief The conditional ESS of a flattened step and the exponent that keeps it above a floor.
  */
-#include <acslam/filter/Tempering.h>
+#include <acslam/filter/Flattening.h>
 
 #include <algorithm>
 #include <cmath>
@@ -41,8 +41,8 @@ double conditionalEssShare(const std::vector<double>& logWBefore,
     return std::min(1.0, s1 * s1 / (s2 * sumW));
 }
 
-double temperingExponent(const std::vector<double>& logWBefore,
-                         const std::vector<double>& stepLogLik, double floor, double maxExponent)
+double flatteningExponent(const std::vector<double>& logWBefore,
+                          const std::vector<double>& stepLogLik, double floor, double maxExponent)
 {
     if (floor <= 0 || conditionalEssShare(logWBefore, stepLogLik, maxExponent) >= floor)
         return maxExponent;

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-/** @file Tempering.h
- * @brief Adaptive tempering of a step's weights: the largest exponent of the step's likelihoods
- * for which the conditional effective sample size stays above a floor (Zhou, Johansen and Aston,
- * 2016), so that one step's measurements cannot leave the cloud with one lineage.
+/** @file Flattening.h
+ * @brief Adaptive likelihood flattening of a step's weights: the largest exponent of the step's
+ * likelihoods for which the conditional effective sample size stays above a floor, so that one
+ * step's measurements cannot leave the cloud with one lineage. The evidence above the chosen
+ * exponent is dropped for good: this is flattening, not the tempering of Zhou, Johansen and Aston
+ * (2016), whose exponent reaches 1 over intermediate steps with a move step between them and
+ * which uses the same conditional ESS to choose each one.
  */
 #pragma once
 
@@ -19,7 +22,7 @@ double conditionalEssShare(const std::vector<double>& logWBefore,
 /** The largest exponent in (0, `maxExponent`] whose conditionalEssShare() is at least `floor`
  * (`maxExponent` itself when it passes; floor <= 0: `maxExponent`), by bisection to a relative
  * 1e-3. The share falls as the exponent grows, so every exponent below it passes too. */
-double temperingExponent(const std::vector<double>& logWBefore,
-                         const std::vector<double>& stepLogLik, double floor, double maxExponent);
+double flatteningExponent(const std::vector<double>& logWBefore,
+                          const std::vector<double>& stepLogLik, double floor, double maxExponent);
 
 }  // namespace acslam
