@@ -12,6 +12,7 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace acslam::test
@@ -58,5 +59,19 @@ inline mrpt::obs::CSensoryFrame::Ptr frameOf(const mrpt::obs::CObservation::Ptr&
     auto sf = mrpt::obs::CSensoryFrame::Create();
     sf->insert(o);
     return sf;
+}
+
+/** A bearing-range frame with the given (range, bearing, id) measurements. */
+inline mrpt::obs::CSensoryFrame::Ptr measurementFrame(
+    const std::vector<std::tuple<float, float, int32_t>>& z)
+{
+    auto o = bearingRange({});
+    for (const auto& [r, b, id] : z)
+    {
+        mrpt::obs::CObservationBearingRange::TMeasurement m;
+        m.range = r, m.yaw = b, m.pitch = 0, m.landmarkID = id;
+        o->sensedData.push_back(m);
+    }
+    return frameOf(o);
 }
 }  // namespace acslam::test

@@ -213,21 +213,6 @@ TEST_CASE(
     CHECK(meanDepth(flattened) > 1.5 * meanDepth(plain));
 }
 
-namespace
-{
-mrpt::obs::CSensoryFrame::Ptr framedIds(const std::vector<std::tuple<float, float, int32_t>>& z)
-{
-    auto o = bearingRange({});
-    for (const auto& [r, b, id] : z)
-    {
-        mrpt::obs::CObservationBearingRange::TMeasurement m;
-        m.range = r, m.yaw = b, m.pitch = 0, m.landmarkID = id;
-        o->sensedData.push_back(m);
-    }
-    return frameOf(o);
-}
-}  // namespace
-
 TEST_CASE("Tournament resampling: the ancestor depth of a run, traced by hand", "[consistency]")
 {
     // Each particle carries a tag (newLandmarkStep, untouched without measurements): set to its
@@ -315,14 +300,16 @@ TEST_CASE(
     pdf.options.use_landmark_ids = true;
     mrpt::bayes::CParticleFilter pf;
     pf.m_options.adaptiveSampleSize = true;
-    pf.executeOn(pdf, nullptr, framedIds({{2.0f, 0.0f, 1}}).get());  // landmark 1, no drift yet
+    pf.executeOn(pdf, nullptr,
+                 measurementFrame({{2.0f, 0.0f, 1}}).get());  // landmark 1, no drift yet
     const auto empty = mrpt::obs::CSensoryFrame::Create();
     for (int k = 0; k < 5; k++) pf.executeOn(pdf, odometry(0.3, 0, 0).get(), empty.get());
     const Matrix3 grown = pdf.bestParticle().drift;
     REQUIRE(grown.trace() > 0);
     // Back at landmark 1 (which resets the drift) while landmark 2 is seen for the first time,
     // measured before it in the scan.
-    pf.executeOn(pdf, odometry(0, 0, 0).get(), framedIds({{2.0f, 0.5f, 2}, {1.0f, 0.0f, 1}}).get());
+    pf.executeOn(pdf, odometry(0, 0, 0).get(),
+                 measurementFrame({{2.0f, 0.5f, 2}, {1.0f, 0.0f, 1}}).get());
     const FastSlamParticle& p = pdf.bestParticle();
     REQUIRE(p.landmarks.size() == 2);
     CHECK(p.drift.trace() < 1e-3 * grown.trace());  // reset by landmark 1's anchor
@@ -339,7 +326,7 @@ TEST_CASE("the filter checks its options before every step, not only the first",
     FastSlamPdf pdf(2);
     mrpt::bayes::CParticleFilter pf;
     pf.m_options.adaptiveSampleSize = true;
-    const auto sf = framedIds({{2.0f, 0.0f, -1}});
+    const auto sf = measurementFrame({{2.0f, 0.0f, -1}});
     pf.executeOn(pdf, nullptr, sf.get());
     pdf.options.association_threshold = -1;  // changed in code after the first step
     CHECK_THROWS_WITH(pf.executeOn(pdf, nullptr, sf.get()),

@@ -239,6 +239,22 @@ TEST_CASE("SharedLandmarkMap: eraseByMovingLast keeps contents and grid equal to
         ref.push_back(randomLandmark(rng, 30));
         map.push_back(ref.back());
     }
+    // Random disc queries of `m` find what a scan of `r` finds.
+    const auto checkQueries = [&](const SharedLandmarkMap& m, const std::vector<Landmark>& r)
+    {
+        for (int q = 0; q < 100; q++)
+        {
+            const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);
+            std::array<double, SharedLandmarkMap::kTiers> radius{};
+            radius.fill(rng.drawUniform(0.0, 8.0));
+            std::vector<uint32_t> got, want;
+            m.candidatesNear(cx, cy, radius, got);
+            for (size_t i = 0; i < r.size(); i++)
+                if ((r[i].mean - Vector2(cx, cy)).norm() <= radius[0])
+                    want.push_back(static_cast<uint32_t>(i));
+            CHECK(got == want);
+        }
+    };
     const SharedLandmarkMap before = map;  // shares chunks: erasing must not touch it
     const std::vector<Landmark> refBefore = ref;
     for (int k = 0; k < 400; k++)
@@ -263,30 +279,8 @@ TEST_CASE("SharedLandmarkMap: eraseByMovingLast keeps contents and grid equal to
         REQUIRE(before[i].mean == refBefore[i].mean);
         REQUIRE(before[i].cov == refBefore[i].cov);
     }
-    for (int q = 0; q < 50; q++)
-    {
-        const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);
-        std::array<double, SharedLandmarkMap::kTiers> radius{};
-        radius.fill(rng.drawUniform(0.0, 8.0));
-        std::vector<uint32_t> got, want;
-        before.candidatesNear(cx, cy, radius, got);
-        for (size_t i = 0; i < refBefore.size(); i++)
-            if ((refBefore[i].mean - Vector2(cx, cy)).norm() <= radius[0])
-                want.push_back(static_cast<uint32_t>(i));
-        CHECK(got == want);
-    }
-    for (int q = 0; q < 100; q++)
-    {
-        const double cx = rng.drawUniform(-35, 35), cy = rng.drawUniform(-35, 35);
-        std::array<double, SharedLandmarkMap::kTiers> radius{};
-        radius.fill(rng.drawUniform(0.0, 8.0));
-        std::vector<uint32_t> got, want;
-        map.candidatesNear(cx, cy, radius, got);
-        for (size_t i = 0; i < ref.size(); i++)
-            if ((ref[i].mean - Vector2(cx, cy)).norm() <= radius[0])
-                want.push_back(static_cast<uint32_t>(i));
-        CHECK(got == want);
-    }
+    checkQueries(before, refBefore);
+    checkQueries(map, ref);
     while (!ref.empty())
     {
         map.eraseByMovingLast(0);

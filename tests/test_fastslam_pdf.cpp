@@ -23,23 +23,6 @@
 using namespace acslam;
 using namespace acslam::test;
 
-namespace
-{
-/** A bearing-range frame with the given (range, bearing, id) measurements. */
-mrpt::obs::CSensoryFrame::Ptr measurementFrame(
-    const std::vector<std::tuple<float, float, int32_t>>& z)
-{
-    auto o = bearingRange({});
-    for (const auto& [r, b, id] : z)
-    {
-        mrpt::obs::CObservationBearingRange::TMeasurement m;
-        m.range = r, m.yaw = b, m.pitch = 0, m.landmarkID = id;
-        o->sensedData.push_back(m);
-    }
-    return frameOf(o);
-}
-}  // namespace
-
 TEST_CASE("the filter skips and counts measurements invalid under its own sensor limits",
           "[slam][bad-input]")
 {
