@@ -18,7 +18,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -32,11 +31,10 @@ inline std::string resolvePath(const std::string& path, const std::string& baseD
 }
 
 /** Throws std::invalid_argument "[section] key = value: why" unless `ok`. */
-template <typename T>
-void requireKey(bool ok, const std::string& section, std::string_view key, const T& value,
-                std::string_view why)
+template <typename T, typename Key, typename Why>
+void requireKey(bool ok, const std::string& section, const Key& key, const T& value, const Why& why)
 {
-    if (ok) return;
+    if (ok) return;  // nothing built when the check passes (the filter checks every step)
     std::ostringstream o;
     o << "INI [" << section << "] " << key << " = ";
     if constexpr (std::is_same_v<T, bool>)

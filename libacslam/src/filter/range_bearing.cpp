@@ -50,15 +50,6 @@ TPose2D weightedMeanOf(const std::vector<TPose2D>& poses, const std::vector<doub
     return {x / sw, y / sw, std::atan2(s, c)};
 }
 
-Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b)
-{
-    const double c = std::cos(a.phi), s = std::sin(a.phi);
-    Matrix3 F = Matrix3::Identity();
-    F(0, 2) = -b.x * s - b.y * c;
-    F(1, 2) = b.x * c - b.y * s;
-    return F;
-}
-
 SensorInWorld sensorInWorld(const TPose2D& x, const TPose2D& sensor)
 {
     const double c = std::cos(x.phi), s = std::sin(x.phi);

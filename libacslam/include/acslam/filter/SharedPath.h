@@ -54,7 +54,7 @@ struct PathEntry
 class SharedPath
 {
 public:
-    static constexpr size_t kChunkSize = 64;  //!< steps per chunk
+    static constexpr size_t kChunkSize = 16;  //!< steps per chunk
 
     /** First step still kept. */
     size_t begin() const { return m_begin; }

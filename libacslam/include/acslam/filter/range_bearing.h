@@ -45,7 +45,14 @@ Matrix3 composeJacobianIncrement(const TPose2D& a);
 
 /** Jacobian of compose(a, b) with respect to a: the identity but for the heading column,
  * which turns b's displacement (a pose covariance moved by an increment b: F P F^T). */
-Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b);
+inline Matrix3 composeJacobianPose(const TPose2D& a, const TPose2D& b)
+{
+    const double c = std::cos(a.phi), s = std::sin(a.phi);
+    Matrix3 F = Matrix3::Identity();
+    F(0, 2) = -b.x * s - b.y * c;
+    F(1, 2) = b.x * c - b.y * s;
+    return F;
+}
 
 /** A predicted measurement and the Jacobians of g at the linearization point. */
 struct RangeBearingPrediction

@@ -140,7 +140,13 @@ private:
     // 4. map (Map.cpp)
     /** Measurement m applied to p's map from pose x: a new landmark (index < 0), else the EKF
      * update of landmark `index`. */
-    void applyToMap(FastSlamParticle& p, int index, const TPose2D& x, const Measurement& m);
+    void applyToMap(FastSlamParticle& p, int index, const TPose2D& x, const Measurement& m)
+    {
+        if (index < 0)
+            addLandmark(p, x, m);
+        else
+            updateLandmarkAt(p, static_cast<size_t>(index), x, m);
+    }
     void addLandmark(FastSlamParticle& p, const TPose2D& x, const Measurement& m);
     /** EKF update of landmark `index` of `p` with m, predicted from pose x. */
     void updateLandmarkAt(FastSlamParticle& p, size_t index, const TPose2D& x,
@@ -153,7 +159,10 @@ private:
      * (tentative_hits; not counted without). */
     void markSeen(FastSlamParticle& p, size_t i);
     /** tentative_hits: whether landmark i is not yet confirmed. */
-    bool isTentative(const FastSlamParticle& p, int i) const;
+    bool isTentative(const FastSlamParticle& p, int i) const
+    {
+        return m_opt.tentative_hits > 0 && i >= 0 && p.landmarks[i].hits < m_opt.tentative_hits;
+    }
     /** After the map: the drift covariance's reset, the path of loop closure (the pose
      * `mapped` the step mapped from, the motion `noise` it added), landmark existence and
      * tentative landmarks. */

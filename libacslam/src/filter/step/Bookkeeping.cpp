@@ -39,11 +39,6 @@ void ParticleStep::recordPath(FastSlamParticle& p, const TPose2D& mapped, const 
     }
 }
 
-bool ParticleStep::isTentative(const FastSlamParticle& p, int i) const
-{
-    return m_opt.tentative_hits > 0 && i >= 0 && p.landmarks[i].hits < m_opt.tentative_hits;
-}
-
 void ParticleStep::markSeen(FastSlamParticle& p, size_t i)
 {
     if (m_opt.landmark_existence)

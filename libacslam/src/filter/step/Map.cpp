@@ -29,15 +29,6 @@ size_t KnownIds::claim(int32_t id, size_t size)
     return index;
 }
 
-void ParticleStep::applyToMap(FastSlamParticle& p, int index, const TPose2D& x,
-                              const Measurement& m)
-{
-    if (index < 0)
-        addLandmark(p, x, m);
-    else
-        updateLandmarkAt(p, static_cast<size_t>(index), x, m);
-}
-
 void ParticleStep::applyDeferred(FastSlamParticle& p)
 {
     if (!m_traits.defersMap) return;
