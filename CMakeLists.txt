@@ -45,6 +45,8 @@ find_package(mrpt-slam 2.5 REQUIRED)    # evaluation: MRPT's baselines (pulls ma
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # evaluation/Figures*.cpp only
 find_package(mrpt-gui 2.5 REQUIRED)     # app: LiveView.cpp, the window of run --live
 find_package(X11 REQUIRED)              # app: LiveView.cpp, is there a display (XOpenDisplay)
+# app: LiveView_gui_thread.cpp, MRPT's WxSubsystem.h (headers only: libwxgtk3.2-dev)
+find_package(wxWidgets REQUIRED COMPONENTS base core)
 find_package(mrpt-tclap 2.5 REQUIRED)   # app: SlamApp.cpp, the CLI's parser
 
 set(ACSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/acslam)

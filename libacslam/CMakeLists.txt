@@ -93,9 +93,18 @@ acslam_layer(app
   src/app/SlamApp.cpp
   src/app/ProgressLine.cpp
   src/app/LiveView.cpp
+  src/app/LiveView_gui_thread.cpp
 )
 target_link_libraries(acslam_app PUBLIC acslam::evaluation)
 target_link_libraries(acslam_app PRIVATE mrpt::tclap mrpt::gui X11::X11)
+# MRPT's WxSubsystem.h, which LiveView_gui_thread.cpp needs to end MRPT's GUI thread, includes
+# wxWidgets' headers: their flags there only. The inline virtual functions those headers emit
+# name wxWidgets' base library, so it is linked too (mrpt::gui loads it anyway).
+set_property(SOURCE src/app/LiveView_gui_thread.cpp APPEND PROPERTY INCLUDE_DIRECTORIES
+             ${wxWidgets_INCLUDE_DIRS})
+set_property(SOURCE src/app/LiveView_gui_thread.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ${wxWidgets_DEFINITIONS})
+target_link_libraries(acslam_app PRIVATE ${wxWidgets_LIBRARIES})
 
 # UBSan's alignment check misfires on mrpt::opengl objects: a non-virtual base (e.g.
 # CRenderizableShaderTriangles) sits at an offset that is not a multiple of the 32 bytes its

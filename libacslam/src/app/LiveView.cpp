@@ -13,6 +13,7 @@
 #include <acslam/evaluation/RunMap.h>
 #include <mrpt/gui/CDisplayWindow3D.h>
 #include <mrpt/opengl/COpenGLViewport.h>
+#include "app/detail/gui_thread.h"
 
 #include <X11/Xlib.h>
 
@@ -97,6 +98,7 @@ struct LiveView::Impl
         // unless the machine is loaded; the cap only guards against a GUI thread that is gone).
         waitFor([&] { return !isPosted(); }, 30.0);
         window.reset();
+        detail::endMrptGuiThread();
     }
 
     bool open()
