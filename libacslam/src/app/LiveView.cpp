@@ -2,11 +2,18 @@
 /** @file LiveView.cpp
  * @brief The live view: MRPT's 3D window fed with mapScene() of the run's state.
  *
- * Threads: MRPT runs the window in its own wxWidgets thread, which renders the window's scene
- * while holding the scene's lock. The filter's thread builds each frame's scene and leaves it
- * in a slot; a function posted to the GUI thread swaps it in. So the filter never waits for a
- * render, every OpenGL object is created and released by the GUI thread, and a frame that was
- * never shown is simply dropped.
+ * Threads: MRPT runs the window in its own wxWidgets thread (the GUI thread), which renders
+ * the window's scene while holding the scene's lock. The filter's thread builds each frame's
+ * scene and leaves it in a slot; a function posted to the GUI thread swaps it in and points
+ * the camera. So the filter never waits for a render, every OpenGL object is created and
+ * released by the GUI thread, a frame that was never shown is simply dropped, and the window's
+ * canvas (camera, repaints, image capture) is touched by the GUI thread only.
+ *
+ * Lifetimes: a posted function holds the slot (a shared_ptr), not the view, and touches the
+ * window only under the slot's lock while the slot still names it; the view clears that name
+ * before it destroys the window. A function that runs late, or never (posted as the window
+ * closed), thus never meets a destroyed window or view. The last view ends MRPT's GUI thread
+ * (detail::endMrptGuiThread()), so that it does not run on while the process exits.
  */
 #include <acslam/app/LiveView.h>
 #include <acslam/evaluation/Interrupt.h>
@@ -18,10 +25,12 @@
 #include <X11/Xlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -36,6 +45,8 @@ constexpr auto kPoll = std::chrono::milliseconds(10);  //!< polling while waitin
 /** A redraw is skipped unless this many times the last one's cost has passed since it: drawing
  * takes at most a quarter of the run's time. */
 constexpr double kDrawShare = 3.0;
+/** How long requireDisplay() waits for the X server named by DISPLAY to answer [s]. */
+constexpr double kDisplayWaitSeconds = 5.0;
 
 /** The camera the view last set, to notice when the user moved it. */
 struct Camera
@@ -62,6 +73,81 @@ bool waitFor(Done done, double seconds)
     }
     return true;
 }
+
+/** What the view and the functions it posts to the GUI thread share. */
+struct GuiSlot
+{
+    std::mutex mutex;
+    /** The window, while the view has it; null once the view lets it go (mutex). */
+    mrpt::gui::CDisplayWindow3D* window = nullptr;
+    mrpt::opengl::COpenGLScene::Ptr pending;  //!< built, not yet swapped in (mutex)
+    MapFrame pendingFrame;                    //!< what the pending scene shows (mutex)
+    bool posted = false;             //!< a swap is posted to the GUI thread and has not run (mutex)
+    double aspect = 4.0 / 3;         //!< the window's width / height
+    std::atomic<bool> follow{true};  //!< the camera frames the run at each swap
+    std::atomic<bool> refollow{false};  //!< 'f' pressed: frame the run again from the next swap
+    // The GUI thread's only:
+    Camera camera;  //!< as last set (follow)
+    bool cameraSet = false;
+
+    /** GUI thread: the camera, looking down on `b` (the frame map.png draws), unless the user
+     * moved it since it was last set. */
+    void frame(mrpt::gui::CDisplayWindow3D& w, const MapFrame& b)
+    {
+        if (refollow.exchange(false)) follow = true, cameraSet = false;
+        Camera now;
+        float z = 0;
+        w.getCameraPointingToPoint(now.x, now.y, z);
+        now.zoom = w.getCameraZoom();
+        now.azimuth = w.getCameraAzimuthDeg();
+        now.elevation = w.getCameraElevationDeg();
+        if (follow && cameraSet && !camera.near(now)) follow = false;  // moved by the user
+        if (!follow) return;
+        cameraSet = true;
+        const double fov = mrpt::DEG2RAD(std::max(1.0f, w.getFOV()));
+        const double half = std::max(0.5 * (b.maxY - b.minY), 0.5 * (b.maxX - b.minX) / aspect);
+        camera.x = float(0.5 * (b.minX + b.maxX));
+        camera.y = float(0.5 * (b.minY + b.maxY));
+        camera.zoom = float(std::max(1.0, half / std::tan(0.5 * fov)));
+        w.setCameraPointingToPoint(camera.x, camera.y, 0);
+        w.setCameraZoom(camera.zoom);
+        w.setCameraAzimuthDeg(camera.azimuth);
+        w.setCameraElevationDeg(camera.elevation);
+    }
+
+    /** GUI thread, under mutex: the pending scene becomes the window's (under its lock: the
+     * render then releases the old one, whose OpenGL objects it holds), framed. */
+    void swapIn(mrpt::gui::CDisplayWindow3D& w)
+    {
+        posted = false;
+        auto scene = std::move(pending);
+        if (!scene) return;
+        w.get3DSceneAndLock() = std::move(scene);
+        w.unlockAccess3DScene();
+        frame(w, pendingFrame);
+        repaint(w);
+    }
+
+    /** GUI thread: a repaint, if the window is still open. Its request then runs in this same
+     * pass over MRPT's queue, before the window can be closed or destroyed (a closed window's
+     * object may be gone by the time a later pass would run it). */
+    static void repaint(mrpt::gui::CDisplayWindow3D& w)
+    {
+        if (w.isOpen()) w.forceRepaint();
+    }
+};
+
+/** Runs `f` on the window in the GUI thread, if the view still has the window by then. */
+template <class F>
+void runOnGui(const std::shared_ptr<GuiSlot>& slot, mrpt::gui::CDisplayWindow3D& window, F f)
+{
+    window.sendFunctionToRunOnGUIThread(
+        [slot, f]
+        {
+            std::lock_guard<std::mutex> lock(slot->mutex);
+            if (slot->window) f(*slot);
+        });
+}
 }  // namespace
 
 struct LiveView::Impl
@@ -70,35 +156,36 @@ struct LiveView::Impl
     std::string title;
     LiveViewOptions options;
     mrpt::gui::CDisplayWindow3D::Ptr window;
+    std::shared_ptr<GuiSlot> slot = std::make_shared<GuiSlot>();
+    Display* display = nullptr;  //!< our own connection to the display, while the view lives
     bool paused = false;
-    bool follow = true;  //!< the camera frames the run at each redraw
     bool wasClosed = false;
-    Camera camera;  //!< as last set (follow)
-    bool cameraSet = false;
     Clock::time_point lastEnd{};  //!< when the last redraw ended
     double lastCost = 0;          //!< what it cost [s]
     /** When the last step's onStep() returned (options.pace); unset before the first step. */
     std::optional<Clock::time_point> lastStep;
 
-    std::mutex slotMutex;
-    mrpt::opengl::COpenGLScene::Ptr pending;  //!< built, not yet swapped in (slotMutex)
-    bool posted = false;  //!< a swap is posted to the GUI thread and has not run (slotMutex)
-
     Impl(const RunInputs& in, const std::string& t, const LiveViewOptions& o)
         : inputs(in), title(t), options(o)
     {
+        slot->aspect = double(o.width) / o.height;
     }
 
     ~Impl()
     {
-        if (!window) return;
-        showLastFrame();
-        // A swap posted just before the window closed may still run: it uses this object, so
-        // it must have run before this object goes (the GUI thread runs it within milliseconds
-        // unless the machine is loaded; the cap only guards against a GUI thread that is gone).
-        waitFor([&] { return !isPosted(); }, 30.0);
-        window.reset();
+        if (window)
+        {
+            showLastFrame();
+            {
+                // From here no posted function touches the window: it may go.
+                std::lock_guard<std::mutex> lock(slot->mutex);
+                slot->window = nullptr;
+            }
+            window.reset();
+        }
+        // Also when the window never opened: MRPT's GUI thread may have started.
         detail::endMrptGuiThread();
+        if (display) XCloseDisplay(display);
     }
 
     bool open()
@@ -109,8 +196,8 @@ struct LiveView::Impl
 
     bool isPosted()
     {
-        std::lock_guard<std::mutex> lock(slotMutex);
-        return posted;
+        std::lock_guard<std::mutex> lock(slot->mutex);
+        return slot->posted;
     }
 
     /** Space: pause or resume; f: follow the run again. */
@@ -122,50 +209,8 @@ struct LiveView::Impl
             if (key == ' ')
                 paused = !paused;
             else if (key == 'f' || key == 'F')
-                follow = true, cameraSet = false;
+                slot->follow = true, slot->refollow = true;
         }
-    }
-
-    /** The camera, looking down on the frame of `f` (the frame map.png draws), unless the user
-     * moved it since it was last set. */
-    void frame(const MapFigure& f)
-    {
-        Camera now;
-        float z = 0;
-        window->getCameraPointingToPoint(now.x, now.y, z);
-        now.zoom = window->getCameraZoom();
-        now.azimuth = window->getCameraAzimuthDeg();
-        now.elevation = window->getCameraElevationDeg();
-        if (follow && cameraSet && !camera.near(now)) follow = false;  // moved by the user
-        if (!follow) return;
-        cameraSet = true;
-        const MapFrame b = mapFrame(f);
-        const double fov = mrpt::DEG2RAD(std::max(1.0f, window->getFOV()));
-        const double aspect = double(options.width) / options.height;
-        const double half = std::max(0.5 * (b.maxY - b.minY), 0.5 * (b.maxX - b.minX) / aspect);
-        camera.x = float(0.5 * (b.minX + b.maxX));
-        camera.y = float(0.5 * (b.minY + b.maxY));
-        camera.zoom = float(std::max(1.0, half / std::tan(0.5 * fov)));
-        window->setCameraPointingToPoint(camera.x, camera.y, 0);
-        window->setCameraZoom(camera.zoom);
-        window->setCameraAzimuthDeg(camera.azimuth);
-        window->setCameraElevationDeg(camera.elevation);
-    }
-
-    /** GUI thread: the pending scene becomes the window's (under its lock: the render thread
-     * then releases the old one, whose OpenGL objects it holds). */
-    void swapIn()
-    {
-        mrpt::opengl::COpenGLScene::Ptr scene;
-        {
-            std::lock_guard<std::mutex> lock(slotMutex);
-            posted = false;
-            scene = std::move(pending);
-        }
-        if (!scene) return;
-        window->get3DSceneAndLock() = std::move(scene);
-        window->unlockAccess3DScene();
-        window->forceRepaint();
     }
 
     /** Posts a swap unless one is posted already. */
@@ -173,10 +218,10 @@ struct LiveView::Impl
     {
         bool send = false;
         {
-            std::lock_guard<std::mutex> lock(slotMutex);
-            if (!posted && pending) posted = send = true;
+            std::lock_guard<std::mutex> lock(slot->mutex);
+            if (!slot->posted && slot->pending) slot->posted = send = true;
         }
-        if (send) window->sendFunctionToRunOnGUIThread([this] { swapIn(); });
+        if (send) runOnGui(slot, *window, [](GuiSlot& s) { s.swapIn(*s.window); });
     }
 
     /** Builds the scene of `f` with the status lines and hands it to the window. */
@@ -195,11 +240,11 @@ struct LiveView::Impl
         font.color = mrpt::img::TColorf(0.35f, 0.35f, 0.35f);
         view->addTextMessage(10, 10, help, 1, font);
         {
-            std::lock_guard<std::mutex> lock(slotMutex);
-            pending = std::move(scene);  // a frame never shown is dropped here
+            std::lock_guard<std::mutex> lock(slot->mutex);
+            slot->pending = std::move(scene);  // a frame never shown is dropped here
+            slot->pendingFrame = mapFrame(f);
         }
         post();
-        frame(f);
         lastEnd = Clock::now();
         lastCost = std::chrono::duration<double>(lastEnd - t0).count();
     }
@@ -210,20 +255,25 @@ struct LiveView::Impl
     void showLastFrame()
     {
         if (!open()) return;
-        window->captureImagesStart();  // each render then leaves its image: a render happened
         waitFor(
             [&]
             {
                 post();
-                std::lock_guard<std::mutex> lock(slotMutex);
-                return (!posted && !pending) || !window->isOpen();
+                std::lock_guard<std::mutex> lock(slot->mutex);
+                return (!slot->posted && !slot->pending) || !window->isOpen();
             },
             3.0);
+        // Each render then leaves its image: a new one says a render happened.
         const auto before = window->getLastWindowImagePtr();
-        window->forceRepaint();
+        runOnGui(slot, *window,
+                 [](GuiSlot& s)
+                 {
+                     s.window->captureImagesStart();
+                     GuiSlot::repaint(*s.window);
+                 });
         waitFor([&] { return window->getLastWindowImagePtr() != before || !window->isOpen(); },
                 3.0);
-        window->captureImagesStop();
+        runOnGui(slot, *window, [](GuiSlot& s) { s.window->captureImagesStop(); });
     }
 
     /** Waits until options.pace has passed since the last step (since `entered` for the first
@@ -248,7 +298,7 @@ struct LiveView::Impl
     std::string help() const
     {
         return std::string(paused ? "PAUSED - space: resume" : "space: pause") +
-               (follow ? "" : "   f: follow the run") + "   close the window: stop the run";
+               (slot->follow ? "" : "   f: follow the run") + "   close the window: stop the run";
     }
 
     void showStep(const StepView& v)
@@ -260,18 +310,35 @@ struct LiveView::Impl
     }
 };
 
-void LiveView::requireDisplay()
+namespace
+{
+/** A connection to the display DISPLAY names, waited for (an X server just launched may not
+ * answer yet); throws std::runtime_error (one line) if there is none within
+ * kDisplayWaitSeconds. */
+Display* openDisplay()
 {
     const char* name = std::getenv("DISPLAY");
     if (!name || !*name)
         throw std::runtime_error(
             "--live: no display: DISPLAY is not set (run in an X session, with ssh -X, or under "
             "xvfb-run)");
-    Display* d = XOpenDisplay(nullptr);
+    Display* d = nullptr;
+    waitFor([&] { return (d = XOpenDisplay(name)) != nullptr; }, kDisplayWaitSeconds);
     if (!d)
-        throw std::runtime_error(std::string("--live: cannot open display '") + name +
-                                 "' (no X server answers there)");
-    XCloseDisplay(d);
+    {
+        char message[200];
+        std::snprintf(message, sizeof(message),
+                      "--live: cannot open display '%s' (no X server answered there within %g s)",
+                      name, kDisplayWaitSeconds);
+        throw std::runtime_error(message);
+    }
+    return d;
+}
+}  // namespace
+
+void LiveView::requireDisplay()
+{
+    XCloseDisplay(openDisplay());
 }
 
 LiveView::LiveView(const RunInputs& inputs, const std::string& title,
@@ -279,7 +346,14 @@ LiveView::LiveView(const RunInputs& inputs, const std::string& title,
     : m(std::make_unique<Impl>(inputs, title, options))
 {
     if (options.every == 0) throw std::invalid_argument("LiveView: every must be >= 1");
-    requireDisplay();
+    if (detail::mrptGuiThreadEnded())
+        throw std::logic_error(
+            "LiveView: one per process (the last one ended MRPT's GUI thread, "
+            "which does not start again)");
+    // Held while the view lives: an X server resets when its last client leaves, and one that
+    // is resetting refuses connections, GTK's too ("Unable to initialize GTK+"). The check of
+    // requireDisplay(), just before, may have been that last client.
+    m->display = openDisplay();
     m->window =
         mrpt::gui::CDisplayWindow3D::Create("acslam: " + title, options.width, options.height);
     // Not open at once: not created. Closed while its OpenGL context is made: by the user,
@@ -292,6 +366,8 @@ LiveView::LiveView(const RunInputs& inputs, const std::string& title,
                                              "display '") +
                                  std::getenv("DISPLAY") + "'");
     }
+    std::lock_guard<std::mutex> lock(m->slot->mutex);
+    m->slot->window = m->window.get();
 }
 
 LiveView::~LiveView() = default;

@@ -19,28 +19,41 @@
 
 namespace acslam::detail
 {
+namespace
+{
+std::mutex mutex;
+bool ended = false;  //!< (mutex)
+}  // namespace
+
+bool mrptGuiThreadEnded()
+{
+    std::lock_guard<std::mutex> lock(mutex);
+    return ended;
+}
+
 bool endMrptGuiThread()
 {
     using mrpt::gui::WxSubsystem;
-    static std::mutex mutex;
-    static bool ended = false;
     std::lock_guard<std::mutex> lock(mutex);
     if (ended) return true;
     // A wxWidgets application of its own runs its loop: none of MRPT's to end.
     if (!WxSubsystem::isConsoleApp()) return true;
     WxSubsystem::TWxMainThreadData& gui = WxSubsystem::GetWxMainThreadInstance();
-    if (!gui.m_wxMainThreadId.joinable() || !WxSubsystem::CWXMainFrame::oneInstance)
-        return true;  // never started, or its wxWidgets failed to start (it then returned)
+    if (!gui.m_wxMainThreadId.joinable()) return true;  // never started
+    ended = true;                                       // from here it cannot be started again
     // 999: the GUI thread closes its hidden main frame; wxWidgets then leaves its loop, cleans
     // up (MRPT's CWXMainFrame destructor resets oneInstance, so the shutdowner's own 999 is
-    // dropped at exit) and fulfils m_done.
-    auto* request = new WxSubsystem::TRequestToWxMainThread[1];
-    request->OPCODE = 999;
-    WxSubsystem::pushPendingWxRequest(request);  // MRPT frees it
+    // dropped at exit) and fulfils m_done. Without the frame, wxWidgets failed to start (the
+    // thread has returned, or is returning) or is still starting (MRPT gave up waiting).
+    if (WxSubsystem::CWXMainFrame::oneInstance)
+    {
+        auto* request = new WxSubsystem::TRequestToWxMainThread[1];
+        request->OPCODE = 999;
+        WxSubsystem::pushPendingWxRequest(request);  // MRPT frees it
+    }
     std::future<void> done = gui.m_done.get_future();
     if (done.wait_for(std::chrono::seconds(10)) != std::future_status::ready) return false;
     gui.m_wxMainThreadId.join();
-    ended = true;
     return true;
 }
 }  // namespace acslam::detail

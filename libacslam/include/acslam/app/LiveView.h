@@ -44,7 +44,10 @@ public:
     /** Opens the window, titled `title`, for a run over `inputs` (kept by reference: they must
      * outlive the view). Throws std::runtime_error with a one-line message naming the problem
      * when there is no display (requireDisplay()) or MRPT cannot create the window there. The
-     * destructor closes the window once its last frame is on screen. */
+     * destructor closes the window once its last frame is on screen, then ends MRPT's GUI
+     * thread, so that it does not run on while the process exits (MRPT 2.5 leaves it running,
+     * and its exit-time shutdown then corrupts the heap). Hence one LiveView per process: a
+     * second one throws std::logic_error. */
     LiveView(const RunInputs& inputs, const std::string& title,
              const LiveViewOptions& options = {});
     ~LiveView();
@@ -69,7 +72,7 @@ public:
     bool closed() const;
 
     /** Throws std::runtime_error (one line) unless an X display can be opened: DISPLAY set, and
-     * an X server answering there. */
+     * an X server answering there within 5 s (one that is still starting is waited for). */
     static void requireDisplay();
 
 private:

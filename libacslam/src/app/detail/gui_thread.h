@@ -13,4 +13,8 @@ namespace acslam::detail
  * shutdown then pushes its last request into the destroyed queue (heap corruption: "corrupted
  * double-linked list"). MRPT's GUI thread cannot be started again afterwards. */
 bool endMrptGuiThread();
+
+/** True once endMrptGuiThread() has ended the thread (or found it ended): no MRPT window can
+ * open in this process any more. */
+bool mrptGuiThreadEnded();
 }  // namespace acslam::detail
