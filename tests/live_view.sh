@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CTest: acslam-cli run --live.
-#  - Without a display (DISPLAY unset, or naming no X server) --live is a one-line error and a
-#    non-zero exit, before anything runs (no output folder).
+#  - Without a display (DISPLAY unset, or naming no X server: waited for 5 s) --live is a
+#    one-line error and a non-zero exit, before anything runs (no output folder).
+#  - A display whose X server starts half a second after the run: waited for, the run complete.
 #  - Under Xvfb: kf-slam_demo with --live --live-every 5 shows the scene: a screenshot of the
 #    window (xwd, converted by netpbm) at the end of the run (held by ACSLAM_LIVE_HOLD_S) has
 #    the scene's colours in enough pixels (image_colours: true path, estimated landmarks,
@@ -27,9 +28,10 @@ for tool in xwd xwdtopnm pnmtopng python3; do
     command -v "$tool" >/dev/null || { echo "FAIL: needs $tool (bash scripts/setup.sh installs it)"; exit 1; }
 done
 work=$(mktemp -d)
-xvfb=
+xvfb= late_xvfb=
 cleanup() {
     if [ -n "$xvfb" ]; then kill "$xvfb" 2>/dev/null || true; wait "$xvfb" 2>/dev/null || true; fi
+    if [ -n "$late_xvfb" ]; then kill "$late_xvfb" 2>/dev/null || true; fi
     rm -rf "$work"
 }
 trap cleanup EXIT
@@ -76,6 +78,33 @@ echo "no display: one-line errors, nothing run; bad --live-pace: one-line errors
 
 # --- Xvfb -----------------------------------------------------------------------------------
 command -v Xvfb >/dev/null || { echo "SKIP: Xvfb is not installed (apt-get install xvfb)"; exit 77; }
+
+# --- a display that comes late --------------------------------------------------------------
+# The run starts first, its X server half a second later (a free display number, taken by
+# name): --live waits for the display (up to 5 s) instead of failing on it.
+late=
+for n in $(seq 100 199); do
+    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] || { late=$n; break; }
+done
+[ -n "$late" ] || fail "no free display number in :100..:199"
+rc=0
+DISPLAY=:$late ACSLAM_LIVE_HOLD_S=0 "$cli" run --rawlog "$rawlog" --out "$work/late" --live \
+    --live-every 50 >"$work/out.txt" 2>"$work/err.txt" &
+pid=$!
+sleep 0.5
+Xvfb ":$late" -screen 0 640x480x24 -nolisten tcp >"$work/xvfb-late.log" 2>&1 &
+late_xvfb=$!
+wait "$pid" || rc=$?
+if ! kill "$late_xvfb" 2>/dev/null; then  # it could not take the number: another server did
+    cat "$work/xvfb-late.log"
+    echo "note: Xvfb could not start on :$late; the late display is not checked"
+else
+    wait "$late_xvfb" 2>/dev/null || true
+    [ "$rc" -eq 0 ] || { cat "$work/err.txt"; fail "a display that came 0.5 s late: exit $rc"; }
+    [ "$(field complete "$work/late/metrics.json")" = true ] || fail "late display: run not complete"
+    echo "a display that came 0.5 s after the run started was waited for (exit 0)"
+fi
+late_xvfb=
 # -displayfd: the server picks a free display and writes its number once it accepts clients.
 exec 3>"$work/display"
 Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -br >"$work/xvfb.log" 2>&1 &

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 # Test helper: closes the top-level X window whose name starts with PREFIX as a window manager
 # does when its close button is clicked (a WM_DELETE_WINDOW message), waiting up to TIMEOUT
-# seconds for the window to appear, then DELAY seconds more. Only libX11, through ctypes: no
-# window manager, no extra package. Exit 0 once sent, 1 if no such window appeared, 2 without a
-# display, 3 if process PID (when given) ended before its window appeared.
+# seconds for the window to appear, then DELAY seconds more; the message is sent again each
+# second until the window is gone or process PID ended (TIMEOUT seconds at most). Only libX11,
+# through ctypes: no window manager, no extra package. Exit 0 once sent, 1 if no such window
+# appeared, 2 without a display, 3 if process PID (when given) ended before its window appeared.
 # Usage: x11_close_window.py PREFIX [TIMEOUT_S [DELAY_S [PID]]]
 import ctypes
 import ctypes.util
@@ -87,12 +88,27 @@ if win is None:
     print(f"no window named {prefix}... within {timeout} s", file=sys.stderr)
     sys.exit(1)
 time.sleep(delay)
-e = XEvent()
-e.xclient.type = 33  # ClientMessage
-e.xclient.window = win
-e.xclient.message_type = x.XInternAtom(d, b"WM_PROTOCOLS", 0)
-e.xclient.format = 32
-e.xclient.l[0] = x.XInternAtom(d, b"WM_DELETE_WINDOW", 0)
-x.XSendEvent(d, win, 0, 0, ctypes.byref(e))
-x.XFlush(d)
+
+
+def send_close(window):
+    e = XEvent()
+    e.xclient.type = 33  # ClientMessage
+    e.xclient.window = window
+    e.xclient.message_type = x.XInternAtom(d, b"WM_PROTOCOLS", 0)
+    e.xclient.format = 32
+    e.xclient.l[0] = x.XInternAtom(d, b"WM_DELETE_WINDOW", 0)
+    x.XSendEvent(d, window, 0, 0, ctypes.byref(e))
+    x.XFlush(d)
+
+
+# Sent again each second until the window is gone (or the process ended), within TIMEOUT: on a
+# loaded machine one message has once been lost (the run then finished and waited for a key).
+send_close(win)
+until = time.monotonic() + timeout
+sent = time.monotonic()
+while alive() and find(d, prefix) is not None and time.monotonic() < until:
+    time.sleep(0.05)
+    if time.monotonic() - sent >= 1.0 and alive() and find(d, prefix) is not None:
+        send_close(win)
+        sent = time.monotonic()
 x.XCloseDisplay(d)
