@@ -40,6 +40,7 @@ endif()
 # By the layer that needs them (libacslam/CMakeLists.txt; cmake/acslamConfig.cmake.in).
 find_package(mrpt-obs 2.5 REQUIRED)     # filter: pulls bayes, poses, math, random, config
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # filter
+find_package(Ceres 2.1 REQUIRED)        # smoother: Ceres Solver (Debian's libceres-dev)
 find_package(mrpt-opengl 2.5 REQUIRED)  # evaluation: RunMap.h, the .3Dscene of a run
 find_package(mrpt-slam 2.5 REQUIRED)    # evaluation: MRPT's baselines (pulls maps)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # evaluation/Figures*.cpp only

@@ -1,8 +1,9 @@
 # One static library per layer, lowest first: a layer includes only itself and the layers listed
 # before it, and src/detail/ (docs/usage.md#layout; the CTest `layering` checks the folders), and
-# it links only the layer below it, so the linker holds the layers too. Each layer is installed
+# it links only layers below it, so the linker holds the layers too. Each layer is installed
 # as its own component of find_package(acslam COMPONENTS ...) (cmake/acslamConfig.cmake.in),
-# with only its own dependencies; acslam::acslam is all four.
+# with only its own dependencies; acslam::acslam is all five. data does not use the smoother
+# and links filter alone; evaluation links both.
 
 # acslam_layer(LAYER SOURCES...): the static library acslam_LAYER, acslam::LAYER in-tree and
 # when installed (export set acslam-LAYER-targets), public headers include/acslam/LAYER/ and
@@ -40,6 +41,7 @@ acslam_layer(filter
   src/filter/LoopClosure.cpp
   src/filter/FastSlamOptions.cpp
   src/filter/FastSlamPdf.cpp
+  src/filter/Measurements.cpp
   src/filter/step/Measurements.cpp
   src/filter/step/ParticleStep.cpp
   src/filter/step/Prior.cpp
@@ -49,6 +51,16 @@ acslam_layer(filter
   src/filter/step/Bookkeeping.cpp
 )
 target_link_libraries(acslam_filter PUBLIC mrpt::obs Eigen3::Eigen)
+
+# smoother/: nonlinear least squares over poses and landmarks (odometry and range-bearing
+# factors, Ceres Solver). Built on filter's measurement model (range_bearing.h) alone; Ceres
+# stays out of its public headers, but a static library's link line needs it.
+acslam_layer(smoother
+  src/smoother/Factors.cpp
+  src/smoother/Smoother.cpp
+)
+target_link_libraries(acslam_smoother PUBLIC acslam::filter)
+target_link_libraries(acslam_smoother PRIVATE Ceres::ceres)
 
 # data/: rawlogs, datasets, ground truth, importers, the simulator, calibration. MRPT's obs,
 # io, serialization and system, which filter's mrpt::obs already brings.
@@ -64,7 +76,7 @@ acslam_layer(data
 )
 target_link_libraries(acslam_data PUBLIC acslam::filter)
 
-# evaluation/: runs, metrics, MRPT's baselines, comparisons, figures.
+# evaluation/: runs, metrics, MRPT's baselines, comparisons, figures, the smoother's floor.
 acslam_layer(evaluation
   src/evaluation/Metrics.cpp
   src/evaluation/MrptBaselines.cpp
@@ -80,9 +92,11 @@ acslam_layer(evaluation
   src/evaluation/Figures_plot.cpp
   src/evaluation/RunMap.cpp
   src/evaluation/Interrupt.cpp
+  src/evaluation/Floor.cpp
 )
 # RunMap.h hands out an mrpt::opengl::COpenGLScene (map.3Dscene).
-target_link_libraries(acslam_evaluation PUBLIC acslam::data mrpt::opengl)
+# Floor.h hands out the smoother's options and results.
+target_link_libraries(acslam_evaluation PUBLIC acslam::data acslam::smoother mrpt::opengl)
 # MRPT's baselines (MrptBaselines.cpp: CRangeBearingKFSLAM2D, CMetricMapBuilderRBPF) and the
 # laser's grid (mrpt::maps, which mrpt::slam links) stay out of the public headers.
 target_link_libraries(acslam_evaluation PRIVATE mrpt::slam)
@@ -112,8 +126,8 @@ endif()
 # acslam::acslam: everything (the CLI, the tests).
 add_library(acslam INTERFACE)
 add_library(acslam::acslam ALIAS acslam)
-target_link_libraries(acslam INTERFACE acslam::filter acslam::data acslam::evaluation
-                                       acslam::app)
+target_link_libraries(acslam INTERFACE acslam::filter acslam::smoother acslam::data
+                                       acslam::evaluation acslam::app)
 install(TARGETS acslam EXPORT acslam-targets)
 install(EXPORT acslam-targets NAMESPACE acslam:: DESTINATION ${ACSLAM_CMAKE_DIR})
 

@@ -13,7 +13,7 @@ SECONDS_PER_TARGET="${1:-60}"
 TARGETS="fuzz_rawlog fuzz_ini fuzz_filter_step"
 
 bash scripts/install-packages.sh cmake ninja-build g++ clang libclang-rt-14-dev libmrpt-dev \
-    libeigen3-dev libopencv-dev
+    libeigen3-dev libceres-dev libopencv-dev
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug \
     -DACSLAM_FUZZ=ON >/dev/null

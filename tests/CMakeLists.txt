@@ -23,6 +23,7 @@ add_executable(acslam_tests
   test_resume.cpp
   test_loop_closure.cpp
   test_consistency.cpp
+  test_smoother.cpp
 )
 target_link_libraries(acslam_tests PRIVATE acslam::acslam Catch2::Catch2WithMain)
 # As for libacslam's RunMap.cpp: UBSan misreads the layout of mrpt::opengl's classes.
@@ -35,6 +36,8 @@ target_include_directories(acslam_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # The tests of private parts (the step's stages, the loop closer, data/detail/mrclam_files.h)
 # include their headers from src/.
 target_include_directories(acslam_tests PRIVATE ${PROJECT_SOURCE_DIR}/libacslam/src)
+# test_smoother.cpp checks the smoother's Ceres cost functions (src/smoother/detail/Factors.h).
+target_link_libraries(acslam_tests PRIVATE Ceres::ceres)
 target_compile_options(acslam_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(acslam_tests PRIVATE
   ACSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

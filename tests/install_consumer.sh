@@ -5,7 +5,7 @@
 #  - tests/consumer: find_package(acslam), links acslam::acslam (everything);
 #  - tests/consumer/filter: find_package(acslam COMPONENTS filter), links acslam::filter alone
 #    and reads the rawlog with MRPT's CRawlog. Its CMake cache must show no search for
-#    mrpt-slam, mrpt-gui, mrpt-tclap, OpenCV or X11, and its program no direct (NEEDED) OpenCV,
+#    mrpt-slam, mrpt-gui, mrpt-tclap, OpenCV, X11 or Ceres, and its program no direct (NEEDED) OpenCV,
 #    X11 or mrpt-gui library, and no mrpt-gui among all it loads (ldd). MRPT's own libmrpt-obs
 #    pulls OpenCV (itself and through mrpt-img) and X11 (through GL's libGLX) in: printed,
 #    not failed.
@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 
 "$cmake" --install "$build" --prefix "$work/prefix" >/dev/null
 for f in acslamConfig.cmake acslamConfigVersion.cmake acslam-targets.cmake \
-         acslam-{filter,data,evaluation,app}-targets.cmake; do
+         acslam-{filter,smoother,data,evaluation,app}-targets.cmake; do
     find "$work/prefix" -name "$f" | grep -q . || { echo "FAIL: no $f installed"; exit 1; }
 done
 # The installed headers mirror the source tree's, layer folders included (acslam/filter/...).
@@ -50,13 +50,13 @@ consume "$src/tests/consumer" "$work/build"
 
 # acslam::filter's exported link interface names none of the upper layers' dependencies.
 iface=$(grep -h 'INTERFACE_LINK_LIBRARIES' $(find "$work/prefix" -name acslam-filter-targets.cmake))
-upper=$(grep -oE 'mrpt::(slam|maps|gui|tclap)|opencv[a-z_]*|X11[:A-Za-z0-9_]*|acslam::[a-z]+' \
+upper=$(grep -oE 'mrpt::(slam|maps|gui|tclap)|opencv[a-z_]*|X11[:A-Za-z0-9_]*|[Cc]eres[:A-Za-z0-9_]*|acslam::[a-z]+' \
         <<<"$iface" || true)
 [ -z "$upper" ] || { echo "FAIL: acslam::filter links" $upper; exit 1; }
 consume "$src/tests/consumer/filter" "$work/build-filter"
 # What find_package(acslam COMPONENTS filter) searched for: each package found leaves its
 # cache entry (PACKAGE_DIR, or FindX11's X11_X11_LIB).
-searched=$(grep -E '^(mrpt-slam|mrpt-maps|mrpt-gui|mrpt-tclap|OpenCV)_DIR:|^X11_X11_LIB:' \
+searched=$(grep -E '^(mrpt-slam|mrpt-maps|mrpt-gui|mrpt-tclap|OpenCV|Ceres)_DIR:|^X11_X11_LIB:' \
     "$work/build-filter/CMakeCache.txt" || true)
 [ -z "$searched" ] || { echo "FAIL: find_package(acslam COMPONENTS filter) looked for more than" \
                              "the filter needs:"; echo "$searched"; exit 1; }

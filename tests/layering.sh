@@ -3,6 +3,7 @@
 # first (docs/usage.md, "Layout"):
 #   src/detail/   private helpers of every layer (cpu_time.h, errors.h, ini.h): nothing of acslam
 #   filter/       the particle filter and its parts
+#   smoother/     nonlinear least squares over poses and landmarks (Ceres)
 #   data/         rawlogs, datasets, ground truth, importers, simulator, calibration
 #   evaluation/   runs, metrics, MRPT's baselines, comparisons, figures
 #   app/          the CLI as a class, its progress line and live view
@@ -28,7 +29,8 @@ max_lines=900 note_lines=800
 
 rank() {
     case $1 in
-    detail) echo 0 ;; filter) echo 1 ;; data) echo 2 ;; evaluation) echo 3 ;; app) echo 4 ;;
+    detail) echo 0 ;; filter) echo 1 ;; smoother) echo 2 ;; data) echo 3 ;; evaluation) echo 4 ;;
+    app) echo 5 ;;
     *) echo -1 ;;
     esac
 }
@@ -61,7 +63,7 @@ defined=$(for f in include/acslam/*/*.h; do
         sed "s/\$/\t$l/"
 done | LC_ALL=C sort -u)
 
-for l in filter data evaluation app; do
+for l in filter smoother data evaluation app; do
     [ -f "include/acslam/$l.h" ] ||
         offence "libacslam/include/acslam/$l.h" "missing: the umbrella of $l/ (includes each of its public headers)"
 done
@@ -141,4 +143,4 @@ done
 
 [ $bad -eq 0 ] || { echo "FAIL: see above"; exit 1; }
 echo "ok: ${#files[@]} files in libacslam, $includes includes of acslam, each within its layer or" \
-     "downward (detail < filter < data < evaluation < app); longest libacslam/$longest_file ($longest lines)"
+     "downward (detail < filter < smoother < data < evaluation < app); longest libacslam/$longest_file ($longest lines)"

@@ -8,6 +8,7 @@
 
 #include <acslam/evaluation/Compare.h>
 #include <acslam/evaluation/Figures.h>
+#include <acslam/evaluation/Floor.h>
 #include <acslam/evaluation/Interrupt.h>
 #include <acslam/evaluation/Metrics.h>
 #include <acslam/evaluation/MrptBaselines.h>

@@ -14,6 +14,7 @@
 #include <acslam/filter/JointCompatibility.h>
 #include <acslam/filter/LandmarkEKF.h>
 #include <acslam/filter/LoopClosure.h>
+#include <acslam/filter/Measurements.h>
 #include <acslam/filter/MotionModel.h>
 #include <acslam/filter/Resampling.h>
 #include <acslam/filter/SharedLandmarkMap.h>

@@ -9,6 +9,7 @@
 #include <acslam/data/Importers.h>
 #include <acslam/data/Simulator.h>
 #include <acslam/evaluation/Compare.h>
+#include <acslam/evaluation/Floor.h>
 #include <acslam/evaluation/Interrupt.h>
 #include <acslam/evaluation/RunMap.h>
 #include <acslam/evaluation/SlamRun.h>
@@ -402,6 +403,86 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     return runCommand(cfg, runLiveOptions(cfg, live, liveEvery, livePace), out.getValue());
 }
 
+/** An enum option's value by name, or a one-line error listing the names. */
+template <typename E>
+E enumArg(const std::string& option, const std::string& value, const std::string& names)
+{
+    E e{};
+    if (!mrpt::typemeta::TEnumType<E>::getBimap().inverse(value, e))
+        throw std::invalid_argument(option + " " + value + ": not one of " + names);
+    return e;
+}
+
+std::function<void(std::ostream&)> parseFloor(int argc, const char* const* argv)
+{
+    TCLAP::CmdLine cmd(
+        "acslam-cli floor: the smoother over the whole rawlog given its true associations "
+        "(landmark IDs), evaluated as a run",
+        ' ', "0.1.0");
+    TCLAP::ValueArg<std::string> ini("", "ini",
+                                     "INI naming rawlog and ground truth ([SLAM_App]) "
+                                     "and the motion and sensor options ([FastSLAM])",
+                                     true, "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> rawlog("", "rawlog", "rawlog (overrides the INI's)", false, "",
+                                        "FILE", cmd);
+    TCLAP::ValueArg<std::string> gt("", "ground-truth", "ground truth (overrides the INI's)", false,
+                                    "", "FILE", cmd);
+    TCLAP::ValueArg<std::string> gtLandmarks("", "ground-truth-landmarks", "true landmarks", false,
+                                             "", "FILE", cmd);
+    TCLAP::MultiArg<std::string> set("", "set", "an INI key, 'Section.key value' (repeatable)",
+                                     false, "SETTING", cmd);
+    TCLAP::ValueArg<std::string> loss("", "loss",
+                                      "range-bearing loss: Huber (default), Cauchy, "
+                                      "None",
+                                      false, "Huber", "NAME", cmd);
+    TCLAP::ValueArg<double> scale("", "loss-scale", "the loss's scale [sigma] (default 3)", false,
+                                  3.0, "X", cmd);
+    TCLAP::ValueArg<std::string> solver("", "solver",
+                                        "SPARSE_NORMAL_CHOLESKY (default) or "
+                                        "SPARSE_SCHUR (landmarks eliminated first)",
+                                        false, "SPARSE_NORMAL_CHOLESKY", "NAME", cmd);
+    TCLAP::ValueArg<int> iterations("", "max-iterations", "per solve (default 100)", false, 100,
+                                    "N", cmd);
+    TCLAP::ValueArg<std::string> starts("", "start",
+                                        "both (default: the lower final cost wins), "
+                                        "dead-reckoning, prefixes",
+                                        false, "both", "NAME", cmd);
+    TCLAP::ValueArg<size_t> prefixes("", "prefixes",
+                                     "growing prefixes: the rawlog in N parts, "
+                                     "one solve per part (default 10)",
+                                     false, 10, "N", cmd);
+    TCLAP::SwitchArg covariances("", "covariances",
+                                 "landmark marginals (ceres::Covariance) into "
+                                 "landmarks_floor.txt",
+                                 cmd);
+    TCLAP::ValueArg<std::string> out("", "out",
+                                     "writes trajectory_floor.tum, "
+                                     "landmarks_floor.txt and metrics.json here",
+                                     false, "", "DIR", cmd);
+    std::string help;
+    if (!parseCommand(cmd, argc, argv, 2, help)) return printHelp(help);
+    TCLAP::ValueArg<std::string> none("", "none", "", false, "", "");  // no algorithm, no seed
+    const IniFile f = runIni(ini, rawlog, gt, gtLandmarks, none, none, set);
+    const SlamConfig cfg = SlamConfig::fromIni(f.content, f.dir);
+    FloorOptions o;
+    o.smoother.loss = enumArg<RobustLoss>("--loss", loss.getValue(), "Huber, Cauchy, None");
+    o.smoother.loss_scale = scale.getValue();
+    o.smoother.linear_solver = enumArg<SmootherLinearSolver>(
+        "--solver", solver.getValue(), "SPARSE_NORMAL_CHOLESKY, SPARSE_SCHUR");
+    o.smoother.max_iterations = iterations.getValue();
+    o.smoother.landmark_covariances = covariances.getValue();
+    o.starts =
+        enumArg<FloorStartKind>("--start", starts.getValue(), "both, dead-reckoning, prefixes");
+    o.prefixes = prefixes.getValue();
+    o.validate();
+    return [cfg, o, dir = out.getValue()](std::ostream& os)
+    {
+        const FloorResult r = runFloor(cfg, loadRunInputs(cfg), o);
+        os << floorSummary(r);
+        if (!dir.empty()) writeFloorOutputs(r, dir);
+    };
+}
+
 /** Count of the bearing-range measurements in a dataset. */
 size_t measurementsIn(const Dataset& d)
 {
@@ -750,6 +831,9 @@ std::string SlamApp::usage()
            "      The tables and figures of several compare shards together.\n"
            "  acslam-cli soak --ini FILE [--steps N] [--report-every N] [--seed N]\n"
            "      A long simulated run that keeps nothing; prints memory and map size (CSV).\n"
+           "  acslam-cli floor --ini FILE [--solver NAME] [--start NAME] [--out DIR]\n"
+           "      The smoother over the whole rawlog with its true landmark IDs: the best\n"
+           "      path and map the data allows, its RMSE, and the whitened errors at the truth.\n"
            "  acslam-cli COMMAND --help\n"
            "      Options of one command.\n"
            "\n"
@@ -778,6 +862,8 @@ void SlamApp::initialize(int argc, const char* const* argv)
         m_job = parseSoak(argc, argv);
     else if (command == "merge")
         m_job = parseMerge(argc, argv);
+    else if (command == "floor")
+        m_job = parseFloor(argc, argv);
     else
         throw std::invalid_argument("unknown command '" + command + "' (try acslam-cli --help)");
 }

@@ -47,6 +47,12 @@ std::vector<TPose2D> odometryPath(const Rawlog& rawlog)
     return out;
 }
 
+double stepTime(const Step& step, size_t k)
+{
+    const double t = mrpt::Clock::toDouble(step.timestamp);
+    return t > 0 ? t : static_cast<double>(k);
+}
+
 namespace
 {
 /** Error metrics not yet computed. */
@@ -56,13 +62,6 @@ void clearMetrics(SlamResult& r)
     r.final_position_error_m = r.yaw_rmse_deg = r.odometry_position_rmse_m = kNaN;
     r.mean_nees = r.landmark_rmse_m = kNaN;
     r.position_coverage_95 = r.median_error_over_std = kNaN;
-}
-
-/** A step's time [s]: its timestamp, or its index when the rawlog has none. */
-double stepTime(const Step& step, size_t k)
-{
-    const double t = mrpt::Clock::toDouble(step.timestamp);
-    return t > 0 ? t : static_cast<double>(k);
 }
 
 /** One of MRPT's SLAM methods over every step. */
@@ -396,6 +395,45 @@ RunInputs runInputsOf(const Dataset& d, const std::string& name)
     return in;
 }
 
+void evaluateMap(SlamResult& r, const RunInputs& in)
+{
+    const double gate = r.config.run.landmark_gate;
+    const std::vector<TrueLandmark>& referenceLandmarks = in.reference;
+    r.trueLandmarks.clear();
+    if (r.evaluated_steps > 0)  // the true landmarks in the estimates' frame, as the path
+        for (TrueLandmark l : in.landmarks)
+        {
+            const TPose2D p = between(r.alignment, TPose2D{l.x, l.y, 0});
+            l.x = p.x, l.y = p.y;
+            r.trueLandmarks.push_back(l);
+        }
+    if (!r.trueLandmarks.empty())
+    {
+        std::vector<Vector2> est, truth;
+        for (const auto& l : r.landmarks) est.push_back(l.mean);
+        for (const auto& l : r.trueLandmarks) truth.emplace_back(l.x, l.y);
+        const LandmarkMatching m = matchLandmarks(est, truth, gate);
+        r.landmark_rmse_m = m.rmse_m;
+        r.landmarks_matched = m.pairs.size();
+        r.landmarks_missed = m.missed;
+        r.landmarks_spurious = m.spurious;
+    }
+    r.map_fit_rmse_m = kNaN;
+    const auto& reference = r.trueLandmarks.empty() ? referenceLandmarks : r.trueLandmarks;
+    r.referenceLandmarks = referenceLandmarks;
+    if (!reference.empty())
+    {
+        std::vector<Vector2> est, truth;
+        for (const auto& l : r.landmarks) est.push_back(l.mean);
+        for (const auto& l : reference) truth.emplace_back(l.x, l.y);
+        const LandmarkMatching m = matchLandmarksFitted(est, truth, gate).matching;
+        r.map_fit_rmse_m = m.rmse_m;
+        r.map_fit_matched = m.pairs.size();
+        r.map_fit_missed = m.missed;
+        r.map_fit_spurious = m.spurious;
+    }
+}
+
 SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObserver& onStep,
                    const StepViewer& onView)
 {
@@ -418,39 +456,8 @@ SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObse
         {
             throw std::runtime_error(in.truthSource + ": " + e.what());
         }
-        r.trueLandmarks = in.landmarks;
-        for (auto& l : r.trueLandmarks)
-        {
-            const TPose2D p = between(r.alignment, TPose2D{l.x, l.y, 0});
-            l.x = p.x, l.y = p.y;
-        }
     }
-    if (!r.trueLandmarks.empty())
-    {
-        std::vector<Vector2> est, truth;
-        for (const auto& l : r.landmarks) est.push_back(l.mean);
-        for (const auto& l : r.trueLandmarks) truth.emplace_back(l.x, l.y);
-        const LandmarkMatching m = matchLandmarks(est, truth, config.run.landmark_gate);
-        r.landmark_rmse_m = m.rmse_m;
-        r.landmarks_matched = m.pairs.size();
-        r.landmarks_missed = m.missed;
-        r.landmarks_spurious = m.spurious;
-    }
-    r.map_fit_rmse_m = kNaN;
-    const auto& reference = r.trueLandmarks.empty() ? in.reference : r.trueLandmarks;
-    r.referenceLandmarks = in.reference;
-    if (!reference.empty())
-    {
-        std::vector<Vector2> est, truth;
-        for (const auto& l : r.landmarks) est.push_back(l.mean);
-        for (const auto& l : reference) truth.emplace_back(l.x, l.y);
-        const LandmarkMatching m =
-            matchLandmarksFitted(est, truth, config.run.landmark_gate).matching;
-        r.map_fit_rmse_m = m.rmse_m;
-        r.map_fit_matched = m.pairs.size();
-        r.map_fit_missed = m.missed;
-        r.map_fit_spurious = m.spurious;
-    }
+    evaluateMap(r, in);
     r.peak_memory_mib = peakMemoryMiB();
     return r;
 }

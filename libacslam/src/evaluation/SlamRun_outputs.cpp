@@ -17,29 +17,16 @@
 #include <utility>
 #include <vector>
 
+#include "evaluation/detail/json.h"
+
 namespace acslam
 {
 namespace
 {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double x)
-{
-    if (!std::isfinite(x)) return "null";
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.9g", x);
-    return buf;
-}
-std::string quoted(const std::string& s)
-{
-    std::string o = "\"";
-    for (char ch : s)
-    {
-        if (ch == '"' || ch == '\\') o += '\\';
-        o += ch;
-    }
-    return o + "\"";
-}
+using detail::json::num;
+using detail::json::quoted;
 }  // namespace
 
 std::string metricsJson(const SlamResult& r)

@@ -7,6 +7,7 @@
 #include <acslam/filter/FastSlamPdf.h>
 
 #include <acslam/filter/Flattening.h>
+#include <acslam/filter/Measurements.h>
 #include <acslam/filter/Resampling.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
@@ -272,19 +273,6 @@ void FastSlamPdf::resample(const CParticleFilter::TParticleFilterOptions& pfOpts
     for (auto& p : m_particles) p.log_w = 0;
 }
 
-namespace
-{
-/** The odometry of an action: MRPT's best estimate, or (MRPT ranks by the determinant of the
- * covariance and returns none when that is NaN) the first, which MotionModel then rejects. */
-MotionModel motionOf(const mrpt::obs::CActionCollection* action, const MotionModelOptions& o)
-{
-    auto odometry = action ? action->getBestMovementEstimation() : nullptr;
-    if (action && !odometry)
-        odometry = action->getActionByClass<mrpt::obs::CActionRobotMovement2D>();
-    return odometry ? MotionModel(*odometry, o) : MotionModel();
-}
-}  // namespace
-
 void FastSlamPdf::prediction_and_update_pfStandardProposal(
     const mrpt::obs::CActionCollection* action, const mrpt::obs::CSensoryFrame* sf,
     const CParticleFilter::TParticleFilterOptions& pfOpts)
@@ -298,7 +286,7 @@ void FastSlamPdf::prediction_and_update_pfStandardProposal(
     options.validate();  // options set or changed in code: the INI's errors, before the step
     if (s.steps > 0) resample(pfOpts);
 
-    const MotionModel motion = motionOf(action, options.motion);
+    const MotionModel motion = motionModelOf(action, options.motion);
     const std::vector<step::Measurement> measurements =
         sf ? step::measurementsOf(options, *sf, &s.invalidMeasurements)
            : std::vector<step::Measurement>{};

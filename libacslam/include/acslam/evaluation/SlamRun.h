@@ -247,6 +247,16 @@ SlamResult runSlam(const SlamConfig& config, const Rawlog& rawlog,
 void evaluate(SlamResult& r, const std::vector<std::optional<TPose2D>>& truth,
               GroundTruthAlignment alignment, bool hasYaw);
 
+/** Fills the map metrics of `r` after evaluate(): r.trueLandmarks (the inputs' true landmarks
+ * moved into the estimates' frame by r.alignment; none when no step was evaluated),
+ * landmark_rmse_m and its counts against them, the map_fit ones against them or, where there
+ * are none, against the inputs' reference landmarks (pairs within r.config.run.landmark_gate),
+ * and r.referenceLandmarks. */
+void evaluateMap(SlamResult& r, const RunInputs& inputs);
+
+/** A step's time [s]: its timestamp, or its index `k` when the rawlog has none. */
+double stepTime(const Step& step, size_t k);
+
 /** Writes trajectory.tum, landmarks.txt, steps.csv, metrics.json and config.ini into `dir`
  * (created if missing). */
 void writeRunOutputs(const SlamResult& result, const std::string& dir);
