@@ -109,6 +109,8 @@ target_include_directories(acslam_evaluation SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 # out of them.
 acslam_layer(app
   src/app/SlamApp.cpp
+  src/app/SlamApp_cli.cpp
+  src/app/SlamApp_data.cpp
   src/app/ProgressLine.cpp
   src/app/LiveView.cpp
   src/app/LiveView_gui_thread.cpp
