@@ -17,6 +17,7 @@
 
 #include "detail/errors.h"
 #include "evaluation/detail/json.h"
+#include "evaluation/detail/outputs.h"
 
 namespace acslam
 {
@@ -360,25 +361,11 @@ std::string floorSummary(const FloorResult& f)
 
 void writeFloorOutputs(const FloorResult& f, const std::string& dir)
 {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir))
-        throw std::runtime_error(dir + ": cannot create output directory");
-    const auto open = [&](const std::string& name)
-    {
-        std::ofstream out(dir + "/" + name);
-        if (!out) throw std::runtime_error(dir + "/" + name + ": cannot write");
-        return out;
-    };
-    char buf[256];
+    detail::makeOutputDir(dir);
+    const auto open = [&](const std::string& name) { return detail::openOutput(dir, name); };
     auto t = open("trajectory_floor.tum");
-    t << "# t x y z qx qy qz qw (TUM); the floor's smoothed pose of each step\n";
-    for (const auto& s : f.run.steps)
-    {
-        std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f 0 0 0 %.9f %.9f\n", s.time, s.pose.x,
-                      s.pose.y, std::sin(0.5 * s.pose.phi), std::cos(0.5 * s.pose.phi));
-        t << buf;
-    }
+    detail::writeTum(t, "the floor's smoothed pose of each step", f.run.steps);
+    char buf[256];
     auto l = open("landmarks_floor.txt");
     l << "% x y cov_xx cov_xy cov_yy observations id   (the floor's map, [m] and [m^2]; the "
          "marginal covariance with --covariances, else 0)\n";

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "evaluation/detail/json.h"
+#include "evaluation/detail/outputs.h"
 
 namespace acslam
 {
@@ -104,26 +105,12 @@ std::string metricsJson(const SlamResult& r)
 
 void writeRunOutputs(const SlamResult& r, const std::string& dir)
 {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir))
-        throw std::runtime_error(dir + ": cannot create output directory");
-    const auto open = [&](const std::string& name)
-    {
-        std::ofstream f(dir + "/" + name);
-        if (!f) throw std::runtime_error(dir + "/" + name + ": cannot write");
-        return f;
-    };
+    detail::makeOutputDir(dir);
+    const auto open = [&](const std::string& name) { return detail::openOutput(dir, name); };
     char buf[256];
     {
         auto f = open("trajectory.tum");
-        f << "# t x y z qx qy qz qw (TUM); estimate of each step\n";
-        for (const auto& s : r.steps)
-        {
-            std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f 0 0 0 %.9f %.9f\n", s.time, s.pose.x,
-                          s.pose.y, std::sin(0.5 * s.pose.phi), std::cos(0.5 * s.pose.phi));
-            f << buf;
-        }
+        detail::writeTum(f, "estimate of each step", r.steps);
     }
     {
         auto f = open("landmarks.txt");
