@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <random>
 #include <vector>
@@ -348,4 +349,42 @@ TEST_CASE("floor: acslam-cli floor on paper-world, and its one-line errors", "[s
                            "SLAM_App.rawlog " + std::string(ACSLAM_SOURCE_DIR) + "/nothing.rawlog"},
                           out, err) == 1);
     CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+}
+
+TEST_CASE("floor: a method of run and compare (FLOOR), the same as acslam-cli floor",
+          "[smoother][cli][compare]")
+{
+    const std::string ini = std::string(ACSLAM_SOURCE_DIR) + "/ini/paper-world.ini";
+    const std::string dir = acslam::test::tempDir("floor-method");
+    std::string out, err;
+    REQUIRE(acslam::test::cli({"floor", "--ini", ini, "--out", dir + "/floor"}, out, err) == 0);
+    REQUIRE(acslam::test::cli({"run", "--ini", ini, "--algorithm", "FLOOR", "--out", dir + "/run"},
+                              out, err) == 0);
+    INFO(out << err);
+    // The same figure to the digit: run's metrics.json and the floor command's.
+    const auto rmseOf = [](const std::string& json)
+    {
+        const size_t at = json.find("\"position_rmse_m\": ");
+        return at == std::string::npos ? std::string() : json.substr(at, json.find(',', at) - at);
+    };
+    const std::string a = rmseOf(acslam::test::slurp(dir + "/floor/metrics.json"));
+    CHECK(!a.empty());
+    CHECK(a == rmseOf(acslam::test::slurp(dir + "/run/metrics.json")));
+    CHECK(acslam::test::contains(acslam::test::slurp(dir + "/run/metrics.json"),
+                                 "\"algorithm\": \"FLOOR\""));
+    // In a comparison it is one more method; a particle count is refused.
+    const std::string cmp = dir + "/compare.ini";
+    std::ofstream(cmp) << "[Compare]\ndatasets = paper-world\nmethods = FastSLAM2, FLOOR\n"
+                          "seeds = 1\nreference = FastSLAM2\n\n[paper-world]\nini = "
+                       << ini << "\n";
+    REQUIRE(acslam::test::cli({"compare", "--ini", cmp, "--out", dir + "/compare"}, out, err) == 0);
+    CHECK(acslam::test::contains(acslam::test::slurp(dir + "/compare/table_localization.md"),
+                                 "| paper-world | FLOOR | 1 |"));
+    std::ofstream(cmp) << "[Compare]\ndatasets = paper-world\nmethods = FastSLAM2, FLOOR@20\n"
+                          "seeds = 1\nreference = FastSLAM2\n\n[paper-world]\nini = "
+                       << ini << "\n";
+    CHECK(acslam::test::cli({"compare", "--ini", cmp, "--out", dir + "/compare2"}, out, err) == 1);
+    CHECK(acslam::test::contains(err,
+                                 "no particle count for ACSLAM (min/max_particles), MRPT_EKF "
+                                 "or FLOOR"));
 }

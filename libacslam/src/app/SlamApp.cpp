@@ -111,7 +111,8 @@ IniFile runIni(TCLAP::ValueArg<std::string>& ini, TCLAP::ValueArg<std::string>& 
     if (gtLandmarks.isSet())
         f.content.write("SLAM_App", "ground_truth_landmarks", absolute(gtLandmarks.getValue()));
     if (algorithm.isSet() &&
-        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF"))
+        (algorithm.getValue() == "MRPT_EKF" || algorithm.getValue() == "MRPT_RBPF" ||
+         algorithm.getValue() == "FLOOR"))
         f.content.write("SLAM_App", "method", algorithm.getValue());
     else if (algorithm.isSet())
     {
@@ -222,7 +223,9 @@ std::function<void(std::ostream&)> parseRun(int argc, const char* const* argv)
     TCLAP::ValueArg<std::string> algorithm(
         "", "algorithm",
         "FastSLAM1 | FastSLAM2 | CESLAM | ACSLAM (overrides [FastSLAM]) | MRPT_EKF (MRPT's "
-        "EKF-SLAM, [MRPT_EKF]) | MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])",
+        "EKF-SLAM, [MRPT_EKF]) | MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF]) | "
+        "FLOOR (the "
+        "smoother with the rawlog's true landmark IDs)",
         false, "", "NAME", cmd);
     TCLAP::ValueArg<std::string> seed("", "seed", "random seed (overrides [SLAM_App])", false, "",
                                       "N", cmd);
@@ -448,7 +451,7 @@ std::string SlamApp::usage()
            "Usage:\n"
            "  acslam-cli run [--ini FILE] [--rawlog FILE] [--ground-truth FILE]\n"
            "                 [--ground-truth-landmarks FILE]\n"
-           "                 [--algorithm FastSLAM1|FastSLAM2|CESLAM|ACSLAM|MRPT_EKF|MRPT_RBPF]\n"
+           "                 [--algorithm FastSLAM1|...|ACSLAM|MRPT_EKF|MRPT_RBPF|FLOOR]\n"
            "                 [--seed N] [--set 'Section.key value']...\n"
            "                 [--live [--live-every N] [--live-pace SECONDS]]\n"
            "                 --out DIR\n"

@@ -57,13 +57,14 @@ bool isAlgorithm(const std::string& n)
     return mrpt::typemeta::TEnumType<Algorithm>::getBimap().inverse(n, a);
 }
 
-/** "FastSLAM1 | ... | ACSLAM | MRPT_EKF | MRPT_RBPF": every method a comparison can name. */
+/** "FastSLAM1 | ... | ACSLAM | MRPT_EKF | MRPT_RBPF | FLOOR": every method a comparison can
+ * name. */
 std::string methodNames()
 {
     std::string out;
     for (const Algorithm a : kAllAlgorithms)
         out += mrpt::typemeta::TEnumType<Algorithm>::value2name(a) + " | ";
-    return out + "MRPT_EKF | MRPT_RBPF";
+    return out + "MRPT_EKF | MRPT_RBPF | FLOOR";
 }
 
 MethodSpec parseMethod(const std::string& token)
@@ -76,7 +77,7 @@ MethodSpec parseMethod(const std::string& token)
     m.name = head.substr(0, colon);
     const auto bad = [&](const std::string& why)
     { throw std::invalid_argument("INI [Compare] methods: '" + token + "': " + why); };
-    if (!isAlgorithm(m.name) && m.name != "MRPT_EKF" && m.name != "MRPT_RBPF")
+    if (!isAlgorithm(m.name) && m.name != "MRPT_EKF" && m.name != "MRPT_RBPF" && m.name != "FLOOR")
         bad("unknown method (" + methodNames() + ")");
     if (colon != std::string::npos)
     {
@@ -88,8 +89,8 @@ MethodSpec parseMethod(const std::string& token)
     }
     if (at == std::string::npos) return m;
     const std::string p = token.substr(at + 1);
-    if (m.name == "ACSLAM" || m.name == "MRPT_EKF")
-        bad("no particle count for ACSLAM (min/max_particles) or MRPT_EKF");
+    if (m.name == "ACSLAM" || m.name == "MRPT_EKF" || m.name == "FLOOR")
+        bad("no particle count for ACSLAM (min/max_particles), MRPT_EKF or FLOOR");
     if (p.rfind("ACSLAM", 0) == 0)  // ACSLAM or ACSLAM:PRESET, a method listed before
     {
         m.particlesFrom = p;
@@ -458,6 +459,8 @@ SlamConfig methodConfig(const SlamConfig& base, const MethodSpec& m, uint32_t se
     }
     else if (m.name == "MRPT_EKF")
         c.run.method = Method::MRPT_EKF;
+    else if (m.name == "FLOOR")
+        c.run.method = Method::FLOOR;
     else
     {
         c.run.method = Method::MRPT_RBPF;

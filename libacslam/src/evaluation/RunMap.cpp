@@ -104,6 +104,7 @@ MapFigure mapFigureOf(const SlamResult& r, const RunInputs& in, const std::strin
                  in, title);
     // What the estimated path is, by method.
     f.estimatedPathLabel = r.config.run.method == Method::MRPT_EKF ? "estimated path (EKF mean)"
+                           : r.config.run.method == Method::FLOOR  ? "smoothed path (the floor)"
                            : r.config.run.method == Method::MRPT_RBPF
                                ? "estimated path (weighted mean)"
                            : r.config.effectiveEstimate() == PoseEstimate::WeightedMean

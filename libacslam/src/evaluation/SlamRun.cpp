@@ -5,6 +5,7 @@
  * configuration: SlamRun_config.cpp; its output files: SlamRun_outputs.cpp.
  */
 #include <acslam/data/GroundTruth.h>
+#include <acslam/evaluation/Floor.h>
 #include <acslam/evaluation/Metrics.h>
 #include <acslam/evaluation/SlamRun.h>
 #include <acslam/filter/Resampling.h>
@@ -438,6 +439,7 @@ SlamResult runSlam(const SlamConfig& config, const RunInputs& in, const StepObse
                    const StepViewer& onView)
 {
     config.validate();
+    if (config.run.method == Method::FLOOR) return runFloor(config, in).run;  // evaluated there
     SlamResult r = runFilter(config, in.rawlog, onStep, onView);
     r.invalid_measurements += in.rawlog.invalid_measurements;
     // An incomplete run is evaluated over the steps it did, if the truth covers any of them.

@@ -137,9 +137,11 @@ const std::vector<detail::Option<SlamRunOptions>>& runDeclarations()
         option<O>("initial_map_std", &O::initial_map_std,
                   "position sigma of each initial_map landmark [m]", positive, "must be > 0"),
         option<O>("random_seed", &O::random_seed, "seed of the filter's random stream"),
-        option<O>("method", &O::method,
-                  "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF]) | "
-                  "MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF])"),
+        option<O>(
+            "method", &O::method,
+            "FastSLAM ([FastSLAM] algorithm) | MRPT_EKF (MRPT's EKF-SLAM, [MRPT_EKF]) | "
+            "MRPT_RBPF (MRPT's grid-map RBPF on the laser, [MRPT_RBPF]) | FLOOR (the smoother "
+            "with the rawlog's true landmark IDs: acslam-cli floor's defaults)"),
         option<O>("estimate", &O::estimate,
                   "Auto (WeightedMean; [FastSLAM] preset = Paper: BestParticle) | BestParticle "
                   "(heaviest particle, as the paper) | WeightedMean (the particles' weighted "
@@ -230,6 +232,7 @@ std::string SlamConfig::methodName() const
 {
     if (run.method == Method::MRPT_EKF) return "MRPT_EKF";
     if (run.method == Method::MRPT_RBPF) return "MRPT_RBPF";
+    if (run.method == Method::FLOOR) return "FLOOR";
     return mrpt::typemeta::TEnumType<Algorithm>::value2name(slam.algorithm);
 }
 

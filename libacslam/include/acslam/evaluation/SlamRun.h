@@ -22,9 +22,12 @@ namespace acslam
 /** What a run runs. */
 enum class Method
 {
-    FastSLAM,  //!< acslam's particle filter, algorithm from [FastSLAM] algorithm
-    MRPT_EKF,  //!< MRPT's CRangeBearingKFSLAM2D, options from [MRPT_EKF]
-    MRPT_RBPF  //!< MRPT's grid-map CMetricMapBuilderRBPF on the laser, options [MRPT_RBPF]
+    FastSLAM,   //!< acslam's particle filter, algorithm from [FastSLAM] algorithm
+    MRPT_EKF,   //!< MRPT's CRangeBearingKFSLAM2D, options from [MRPT_EKF]
+    MRPT_RBPF,  //!< MRPT's grid-map CMetricMapBuilderRBPF on the laser, options [MRPT_RBPF]
+    /** The floor (evaluation/Floor.h): the smoother over the whole rawlog with its true landmark
+     * IDs, under the [FastSLAM] motion and sensor options: the best estimate the data allows. */
+    FLOOR
 };
 
 /** Options of a run, INI section [SLAM_App]. Relative paths are resolved against the INI
@@ -69,7 +72,7 @@ struct SlamConfig
     EkfSlamOptions ekf;
     RbpfSlamOptions rbpf;  //!< random_seed is taken from run.random_seed
 
-    /** The method's name: the [FastSLAM] algorithm, MRPT_EKF or MRPT_RBPF. */
+    /** The method's name: the [FastSLAM] algorithm, MRPT_EKF, MRPT_RBPF or FLOOR. */
     std::string methodName() const;
 
     /** Loads [SLAM_App], [PF_options], [FastSLAM], [MRPT_EKF] and [MRPT_RBPF] from `ini`, resolving
@@ -273,4 +276,5 @@ MRPT_ENUM_TYPE_BEGIN_NAMESPACE(acslam, acslam::Method)
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::FastSLAM, "FastSLAM");
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_EKF, "MRPT_EKF");
 MRPT_FILL_ENUM_CUSTOM_NAME(Method::MRPT_RBPF, "MRPT_RBPF");
+MRPT_FILL_ENUM_CUSTOM_NAME(Method::FLOOR, "FLOOR");
 MRPT_ENUM_TYPE_END()
