@@ -25,7 +25,6 @@
 
 namespace acslam
 {
-using mrpt::bayes::CParticleFilter;
 namespace
 {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -154,7 +153,6 @@ SlamResult runFilter(const SlamConfig& config, const Rawlog& rawlog, const StepO
 
     ConfiguredFilter filter(config);
     FastSlamPdf& pdf = filter.pdf;
-    CParticleFilter& pf = filter.pf;
     if (!config.run.initial_map.empty())
     {
         std::vector<Landmark> map;

@@ -162,22 +162,28 @@ PoseEstimate resolveEstimate(PoseEstimate kind, Preset preset)
     return preset == Preset::Paper ? PoseEstimate::BestParticle : PoseEstimate::WeightedMean;
 }
 
-TPose2D FastSlamPdf::weightedMeanPose() const
+namespace
+{
+using Particles = FastSlamPdf::CParticleList;
+
+/** The weighted mean of the particles' pose estimates under relative weights `w`. */
+TPose2D meanPoseOf(const Particles& particles, const std::vector<double>& w)
 {
     std::vector<TPose2D> means;
-    means.reserve(m_particles.size());
-    for (const auto& p : m_particles) means.push_back(p.d.mean);
-    return weightedMeanOf(means, relativeWeights(logWeights()));
+    means.reserve(particles.size());
+    for (const auto& p : particles) means.push_back(p.d.mean);
+    return weightedMeanOf(means, w);
 }
 
-Matrix3 FastSlamPdf::poseCovarianceAbout(const TPose2D& center) const
+/** FilterEstimate::cov about `center` under relative weights `w`. */
+Matrix3 covarianceAbout(const Particles& particles, const std::vector<double>& w,
+                        const TPose2D& center)
 {
-    const std::vector<double> w = relativeWeights(logWeights());
     double sw = 0;
     Matrix3 cov = Matrix3::Zero();
     for (size_t i = 0; i < w.size(); i++)
     {
-        const FastSlamParticle& p = m_particles[i].d;
+        const FastSlamParticle& p = particles[i].d;
         const Vector3 d(p.mean.x - center.x, p.mean.y - center.y,
                         wrapAngle(p.mean.phi - center.phi));
         sw += w[i];
@@ -185,18 +191,32 @@ Matrix3 FastSlamPdf::poseCovarianceAbout(const TPose2D& center) const
     }
     return cov / sw;
 }
+}  // namespace
+
+TPose2D FastSlamPdf::weightedMeanPose() const
+{
+    return meanPoseOf(m_particles, relativeWeights(logWeights()));
+}
+
+Matrix3 FastSlamPdf::poseCovarianceAbout(const TPose2D& center) const
+{
+    return covarianceAbout(m_particles, relativeWeights(logWeights()), center);
+}
 
 Matrix3 FastSlamPdf::weightedPoseCovariance() const
 {
-    return poseCovarianceAbout(weightedMeanPose());
+    const std::vector<double> w = relativeWeights(logWeights());
+    return covarianceAbout(m_particles, w, meanPoseOf(m_particles, w));
 }
 
 FilterEstimate FastSlamPdf::estimate(PoseEstimate kind) const
 {
     FilterEstimate e;
     e.kind = resolveEstimate(kind, options.preset);
-    e.pose = e.kind == PoseEstimate::BestParticle ? bestParticle().mean : weightedMeanPose();
-    e.cov = poseCovarianceAbout(e.pose);
+    const std::vector<double> w = relativeWeights(logWeights());  // once for pose and covariance
+    e.pose =
+        e.kind == PoseEstimate::BestParticle ? bestParticle().mean : meanPoseOf(m_particles, w);
+    e.cov = covarianceAbout(m_particles, w, e.pose);
     e.ancestorDepth = commonAncestorDepth();
     e.weightExponent = m_state->weightExponent;
     return e;
