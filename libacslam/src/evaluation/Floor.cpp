@@ -264,7 +264,7 @@ std::string floorMetricsJson(const FloorResult& f)
     using detail::json::quoted;
     const SlamResult& r = f.run;
     const FloorStart& s = f.starts.at(f.chosen);
-    std::vector<std::pair<std::string, std::string>> kv = {
+    detail::json::KeyValues kv = {
         {"rawlog", quoted(r.config.run.rawlog)},
         {"ground_truth", quoted(r.config.run.ground_truth)},
         {"steps", std::to_string(r.steps.size())},
@@ -280,22 +280,12 @@ std::string floorMetricsJson(const FloorResult& f)
         {"iterations", std::to_string(s.iterations)},
         {"final_cost", num(s.final_cost)},
         {"converged", s.converged ? "true" : "false"},
-        {"smoother_cpu_s", num(s.cpu_s)},
-        {"position_rmse_m", num(r.position_rmse_m)},
-        {"mean_position_error_m", num(r.mean_position_error_m)},
-        {"max_position_error_m", num(r.max_position_error_m)},
-        {"final_position_error_m", num(r.final_position_error_m)},
-        {"yaw_rmse_deg", num(r.yaw_rmse_deg)},
-        {"odometry_position_rmse_m", num(r.odometry_position_rmse_m)},
-        {"landmarks_estimated", std::to_string(r.landmarks.size())},
-        {"landmark_rmse_m", num(r.landmark_rmse_m)},
-        {"landmarks_matched", std::to_string(r.landmarks_matched)},
-        {"landmarks_missed", std::to_string(r.landmarks_missed)},
-        {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
-        {"map_fit_rmse_m", num(r.map_fit_rmse_m)},
-        {"odometry_error_at_truth", num(f.odometry_error_at_truth)},
-        {"sensor_error_at_truth", num(f.sensor_error_at_truth)},
-        {"sensor_beyond_3_sigma", num(f.sensor_beyond_3_sigma)}};
+        {"smoother_cpu_s", num(s.cpu_s)}};
+    detail::append(kv, detail::pathErrorMetrics(r));
+    detail::append(kv, detail::mapMetrics(r));
+    detail::append(kv, {{"odometry_error_at_truth", num(f.odometry_error_at_truth)},
+                        {"sensor_error_at_truth", num(f.sensor_error_at_truth)},
+                        {"sensor_beyond_3_sigma", num(f.sensor_beyond_3_sigma)}});
     for (const FloorStart& t : f.starts)
     {
         const std::string p = t.name == "prefixes" ? "start_prefixes_" : "start_dead_reckoning_";
@@ -303,11 +293,7 @@ std::string floorMetricsJson(const FloorResult& f)
         kv.push_back({p + "position_rmse_m", num(t.position_rmse_m)});
         kv.push_back({p + "cpu_s", num(t.cpu_s)});
     }
-    std::string o = "{\n";
-    for (size_t i = 0; i < kv.size(); i++)
-        o += "  " + detail::json::quoted(kv[i].first) + ": " + kv[i].second +
-             (i + 1 < kv.size() ? ",\n" : "\n");
-    return o + "}\n";
+    return detail::json::object(kv);
 }
 
 std::string floorSummary(const FloorResult& f)

@@ -33,7 +33,7 @@ using detail::json::quoted;
 std::string metricsJson(const SlamResult& r)
 {
     using mrpt::typemeta::TEnumType;
-    const std::vector<std::pair<std::string, std::string>> kv = {
+    detail::json::KeyValues kv = {
         {"algorithm", quoted(r.config.methodName())},
         {"seed", std::to_string(r.config.run.random_seed)},
         {"rawlog", quoted(r.config.run.rawlog)},
@@ -49,58 +49,48 @@ std::string metricsJson(const SlamResult& r)
         {"estimate", quoted(TEnumType<PoseEstimate>::value2name(r.config.effectiveEstimate()))},
         {"use_landmark_ids", r.config.slam.use_landmark_ids ? "true" : "false"},
         {"steps", std::to_string(r.steps.size())},
-        {"complete", r.complete ? "true" : "false"},
-        {"position_rmse_m", num(r.position_rmse_m)},
-        {"mean_position_error_m", num(r.mean_position_error_m)},
-        {"max_position_error_m", num(r.max_position_error_m)},
-        {"final_position_error_m", num(r.final_position_error_m)},
-        {"yaw_rmse_deg", num(r.yaw_rmse_deg)},
-        {"odometry_position_rmse_m", num(r.odometry_position_rmse_m)},
-        {"landmarks_estimated", std::to_string(r.landmarks.size())},
-        {"mean_particles", num(r.mean_particles)},
-        {"min_particles", std::to_string(r.min_particles)},
-        {"max_particles", std::to_string(r.max_particles)},
-        {"filter_cpu_s", num(r.filter_cpu_s)},
-        {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
-        {"max_step_cpu_s",
-         num(r.steps.empty() ? kNaN
-                             : std::max_element(r.steps.begin(), r.steps.end(),
-                                                [](const StepRecord& a, const StepRecord& b)
-                                                { return a.cpu_s < b.cpu_s; })
-                                   ->cpu_s)},
-        {"mean_nees", num(r.mean_nees)},
-        {"position_coverage_95", num(r.position_coverage_95)},
-        {"median_error_over_std", num(r.median_error_over_std)},
-        {"landmark_rmse_m", num(r.landmark_rmse_m)},
-        {"landmarks_matched", std::to_string(r.landmarks_matched)},
-        {"landmarks_missed", std::to_string(r.landmarks_missed)},
-        {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
-        {"map_fit_rmse_m", num(r.map_fit_rmse_m)},
-        {"map_fit_matched", std::to_string(r.map_fit_matched)},
-        {"map_fit_missed", std::to_string(r.map_fit_missed)},
-        {"map_fit_spurious", std::to_string(r.map_fit_spurious)},
-        {"peak_memory_mib", num(r.peak_memory_mib)},
-        {"invalid_measurements", std::to_string(r.invalid_measurements)},
-        {"underflow_steps", std::to_string(r.underflow_steps)},
-        {"outlier_measurements", num(r.outlier_measurements)},
-        {"mean_nis", num(r.mean_nis)},
-        {"closures_detected", std::to_string(r.closures.detected)},
-        {"closures_accepted", std::to_string(r.closures.accepted)},
-        {"closure_steps", std::to_string(std::count_if(r.steps.begin(), r.steps.end(),
-                                                       [](const StepRecord& s)
-                                                       { return s.closures.accepted > 0; }))},
-        {"mean_closure_jump_m",
-         num(r.closures.accepted ? r.closures.jump / static_cast<double>(r.closures.accepted)
-                                 : kNaN)},
-        {"landmarks_moved", std::to_string(r.closures.moved)},
-        {"landmarks_merged", std::to_string(r.closures.merged)},
-        {"note", quoted(r.note)},
-    };
-    std::string out = "{\n";
-    for (size_t i = 0; i < kv.size(); i++)
-        out +=
-            "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
-    return out + "}\n";
+        {"complete", r.complete ? "true" : "false"}};
+    detail::append(kv, detail::pathErrorMetrics(r));
+    detail::append(
+        kv, {{"mean_particles", num(r.mean_particles)},
+             {"min_particles", std::to_string(r.min_particles)},
+             {"max_particles", std::to_string(r.max_particles)},
+             {"filter_cpu_s", num(r.filter_cpu_s)},
+             {"filter_cpu_ms_per_step", num(1e3 * r.filter_cpu_s / r.steps.size())},
+             {"max_step_cpu_s",
+              num(r.steps.empty() ? kNaN
+                                  : std::max_element(r.steps.begin(), r.steps.end(),
+                                                     [](const StepRecord& a, const StepRecord& b)
+                                                     { return a.cpu_s < b.cpu_s; })
+                                        ->cpu_s)},
+             {"mean_nees", num(r.mean_nees)},
+             {"position_coverage_95", num(r.position_coverage_95)},
+             {"median_error_over_std", num(r.median_error_over_std)}});
+    detail::append(kv, detail::mapMetrics(r));
+    detail::append(
+        kv,
+        {
+            {"map_fit_matched", std::to_string(r.map_fit_matched)},
+            {"map_fit_missed", std::to_string(r.map_fit_missed)},
+            {"map_fit_spurious", std::to_string(r.map_fit_spurious)},
+            {"peak_memory_mib", num(r.peak_memory_mib)},
+            {"invalid_measurements", std::to_string(r.invalid_measurements)},
+            {"underflow_steps", std::to_string(r.underflow_steps)},
+            {"outlier_measurements", num(r.outlier_measurements)},
+            {"mean_nis", num(r.mean_nis)},
+            {"closures_detected", std::to_string(r.closures.detected)},
+            {"closures_accepted", std::to_string(r.closures.accepted)},
+            {"closure_steps", std::to_string(std::count_if(r.steps.begin(), r.steps.end(),
+                                                           [](const StepRecord& s)
+                                                           { return s.closures.accepted > 0; }))},
+            {"mean_closure_jump_m",
+             num(r.closures.accepted ? r.closures.jump / static_cast<double>(r.closures.accepted)
+                                     : kNaN)},
+            {"landmarks_moved", std::to_string(r.closures.moved)},
+            {"landmarks_merged", std::to_string(r.closures.merged)},
+            {"note", quoted(r.note)},
+        });
+    return detail::json::object(kv);
 }
 
 void writeRunOutputs(const SlamResult& r, const std::string& dir)

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace acslam::detail::json
 {
@@ -30,6 +32,19 @@ inline std::string quoted(const std::string& s)
         o += ch;
     }
     return o + "\"";
+}
+
+/** The keys and values of a one-level object, in the order written. */
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
+/** `kv` as a JSON object, one key a line. */
+inline std::string object(const KeyValues& kv)
+{
+    std::string out = "{\n";
+    for (size_t i = 0; i < kv.size(); i++)
+        out +=
+            "  " + quoted(kv[i].first) + ": " + kv[i].second + (i + 1 < kv.size() ? ",\n" : "\n");
+    return out + "}\n";
 }
 
 }  // namespace acslam::detail::json

@@ -16,8 +16,39 @@
 #include <system_error>
 #include <vector>
 
+#include "evaluation/detail/json.h"
+
 namespace acslam::detail
 {
+/** metrics.json's path-error keys, position_rmse_m .. landmarks_estimated. */
+inline json::KeyValues pathErrorMetrics(const SlamResult& r)
+{
+    using json::num;
+    return {{"position_rmse_m", num(r.position_rmse_m)},
+            {"mean_position_error_m", num(r.mean_position_error_m)},
+            {"max_position_error_m", num(r.max_position_error_m)},
+            {"final_position_error_m", num(r.final_position_error_m)},
+            {"yaw_rmse_deg", num(r.yaw_rmse_deg)},
+            {"odometry_position_rmse_m", num(r.odometry_position_rmse_m)},
+            {"landmarks_estimated", std::to_string(r.landmarks.size())}};
+}
+
+/** metrics.json's map keys against the true landmarks, landmark_rmse_m .. map_fit_rmse_m. */
+inline json::KeyValues mapMetrics(const SlamResult& r)
+{
+    using json::num;
+    return {{"landmark_rmse_m", num(r.landmark_rmse_m)},
+            {"landmarks_matched", std::to_string(r.landmarks_matched)},
+            {"landmarks_missed", std::to_string(r.landmarks_missed)},
+            {"landmarks_spurious", std::to_string(r.landmarks_spurious)},
+            {"map_fit_rmse_m", num(r.map_fit_rmse_m)}};
+}
+
+/** `more` appended to `kv`. */
+inline void append(json::KeyValues& kv, const json::KeyValues& more)
+{
+    kv.insert(kv.end(), more.begin(), more.end());
+}
 /** Creates `dir` (and its parents) if missing; std::runtime_error naming it if it cannot. */
 inline void makeOutputDir(const std::string& dir)
 {
