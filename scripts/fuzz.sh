@@ -12,8 +12,9 @@ cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
 TARGETS="fuzz_rawlog fuzz_ini fuzz_filter_step"
 
+# The whole project is configured, so the app layer's X11 and wxWidgets headers are needed too.
 bash scripts/install-packages.sh cmake ninja-build g++ clang libclang-rt-14-dev libmrpt-dev \
-    libeigen3-dev libceres-dev libopencv-dev
+    libx11-dev libwxgtk3.2-dev libeigen3-dev libceres-dev libopencv-dev
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug \
     -DACSLAM_FUZZ=ON >/dev/null
